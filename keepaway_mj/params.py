@@ -1,0 +1,131 @@
+"""Soccer-server constants: the one place a physics number is written.
+
+Server quantities are kept in the server's own units (metres, cycles of 100 ms,
+m/cycle, m/cycle²) so they can be checked against
+`reference/soccer-server-keepaway.md` line by line; `si_*` helpers convert
+them for MuJoCo, which works in seconds.
+"""
+
+import dataclasses
+import math
+
+
+@dataclasses.dataclass(frozen=True)
+class Timing:
+  """The server cycle and how MuJoCo integrates it."""
+
+  cycle_s: float = 0.1          # one server cycle, 100 ms
+  substeps: int = 10            # MuJoCo steps per cycle
+
+  @property
+  def timestep_s(self) -> float:
+    return self.cycle_s / self.substeps
+
+
+@dataclasses.dataclass(frozen=True)
+class Body:
+  """Motion constants of one kind of moving object (server v9 values)."""
+
+  radius: float                 # m
+  decay: float                  # speed multiplier per cycle
+  speed_max: float              # m/cycle
+  accel_max: float              # m/cycle²
+  rand: float                   # movement noise r: uniform ±r·|v| per component
+  mass: float                   # kg; only contacts feel it, damping is scaled by it
+
+
+@dataclasses.dataclass(frozen=True)
+class Kick:
+  """The server's kick model."""
+
+  kickable_margin: float = 0.7          # m beyond the touching distance
+  power_max: float = 100.0
+  power_rate: float = 0.027             # m/cycle² per unit power
+  dir_weight: float = 0.25              # effectiveness lost at 180° off the heading
+  dist_weight: float = 0.25             # effectiveness lost at the kickable edge
+
+
+@dataclasses.dataclass(frozen=True)
+class Dash:
+  """The server's dash model (stamina is effectively off in keepaway)."""
+
+  power_max: float = 100.0
+  power_rate: float = 0.006             # m/cycle² per unit power
+
+
+@dataclasses.dataclass(frozen=True)
+class Turn:
+  """The server's turn model: turning is slowed by speed."""
+
+  max_deg: float = 180.0                # a command of ±1 asks for ±180°
+  inertia_moment: float = 5.0           # actual = commanded / (1 + 5·|v|)
+
+
+@dataclasses.dataclass(frozen=True)
+class Vision:
+  """The "limited" vision setting of the server."""
+
+  see_period_ms: int = 150
+  cone_deg: float = 90.0                # full width around the heading
+  visible_distance: float = 3.0         # always sensed within this range, m
+  dist_log_step: float = 0.1            # ln(d) is rounded to this step ...
+  dist_step: float = 0.1                # ... then d to this many metres
+  dir_step_deg: float = 1.0
+
+
+@dataclasses.dataclass(frozen=True)
+class Coach:
+  """The keepaway referee and its start positions."""
+
+  region: float = 20.0                  # side of the square region, m
+  taken_cycles: int = 4                 # taker possession that ends an episode
+  start_jitter: float = 3.0             # each player starts 0–3 m in from its corner
+  ball_inset: float = 4.0               # ball starts this far in from a keeper's corner
+  centre_jitter: float = 2.0            # extra keepers (K > 3) start within this of the centre
+
+
+TIMING = Timing()
+BALL = Body(radius=0.085, decay=0.94, speed_max=2.7, accel_max=2.7, rand=0.05, mass=0.45)
+# speed_max is the 2001-era 1.0 m/cycle (1.2 in later servers); a full dash settles there.
+PLAYER = Body(radius=0.3, decay=0.4, speed_max=1.0, accel_max=1.0, rand=0.1, mass=70.0)
+KICK = Kick()
+DASH = Dash()
+TURN = Turn()
+VISION = Vision()
+COACH = Coach()
+
+# 0.3 + 0.085 + 0.7 = 1.085 m, centre to centre.
+KICKABLE_RADIUS = PLAYER.radius + BALL.radius + KICK.kickable_margin
+
+
+def damping(body: Body, timing: Timing = TIMING) -> float:
+  """Joint damping (N·s/m) that multiplies speed by `body.decay` per cycle.
+
+  Under implicit damping one substep maps v to v·m/(m + dt·b); n substeps give
+  decay when b = m·(decay^(−1/n) − 1)/dt.
+  """
+  n, dt = timing.substeps, timing.timestep_s
+  return body.mass * (body.decay ** (-1.0 / n) - 1.0) / dt
+
+
+def dash_force(accel: float, body: Body = PLAYER, timing: Timing = TIMING) -> float:
+  """Constant force (N) that adds `accel` m/cycle to a resting body's speed in one cycle.
+
+  Under damping b a constant force F drives v toward F/b, so one cycle from rest
+  ends at (F/b)·(1 − decay); hence a full dash settles at accel/(1 − decay).
+  """
+  terminal_m_per_cycle = accel / (1.0 - body.decay)
+  return damping(body, timing) * terminal_m_per_cycle / timing.cycle_s
+
+
+def quantise(value, step):
+  """The server's Quantize: round to the nearest multiple of `step`."""
+  return round(value / step) * step
+
+
+def ball_travel(speed: float, body: Body = BALL) -> float:
+  """Server distance (m) a ball at `speed` m/cycle rolls until it stops."""
+  return speed / (1.0 - body.decay)
+
+
+assert math.isclose(KICKABLE_RADIUS, 1.085)

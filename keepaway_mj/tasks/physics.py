@@ -1,0 +1,80 @@
+"""The keepaway `Physics`: fast accessors in server units over cached indices.
+
+Objects are indexed ball first, then keepers, then takers, so object i + 1 is
+player i.  Positions are metres, velocities m/cycle, headings radians.
+"""
+
+import mujoco
+import numpy as np
+from dm_control.mujoco import engine
+
+from keepaway_mj import params
+from keepaway_mj.tasks import actuation
+
+
+class Physics(engine.Physics):
+  """MuJoCo physics for the keepaway field, with index arrays cached once."""
+
+  def _reload_from_data(self, data):
+    super()._reload_from_data(data)
+    model = self.model.ptr
+    names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b) for b in range(model.nbody)]
+    self.keepers = sum(n.startswith("keeper_") for n in names)
+    self.takers = sum(n.startswith("taker_") for n in names)
+    self.player_names = tuple([f"keeper_{i}" for i in range(self.keepers)]
+                              + [f"taker_{j}" for j in range(self.takers)])
+
+    def joint(name):
+      return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
+
+    xy = [(joint("ball_x"), joint("ball_y"))]
+    xy += [(joint(f"{p}_x"), joint(f"{p}_y")) for p in self.player_names]
+    heading = [joint(f"{p}_heading") for p in self.player_names]
+    self._xy_qpos = model.jnt_qposadr[np.array(xy)]
+    self._xy_dof = model.jnt_dofadr[np.array(xy)]
+    self._heading_qpos = model.jnt_qposadr[np.array(heading)]
+    self._heading_dof = model.jnt_dofadr[np.array(heading)]
+    self._mj_data = self.data.ptr
+    # Velocities are stored in m/s; the server speaks m/cycle.
+    self._cycle_s = params.TIMING.cycle_s
+
+  @property
+  def players(self) -> int:
+    """Number of players, keepers first."""
+    return self.keepers + self.takers
+
+  def positions(self) -> np.ndarray:
+    """(1 + players, 2) world positions: the ball, then each player."""
+    return self._mj_data.qpos[self._xy_qpos]
+
+  def velocities(self) -> np.ndarray:
+    """(1 + players, 2) velocities in m/cycle."""
+    return self._mj_data.qvel[self._xy_dof] * self._cycle_s
+
+  def headings(self) -> np.ndarray:
+    """(players,) body headings in radians, wrapped to [-pi, pi)."""
+    h = self._mj_data.qpos[self._heading_qpos]
+    return (h + np.pi) % (2 * np.pi) - np.pi
+
+  def set_positions(self, xy: np.ndarray) -> None:
+    self._mj_data.qpos[self._xy_qpos] = xy
+
+  def set_velocities(self, v: np.ndarray) -> None:
+    """Sets velocities given in m/cycle."""
+    self._mj_data.qvel[self._xy_dof] = v / self._cycle_s
+
+  def set_headings(self, h: np.ndarray) -> None:
+    # Headings are set kinematically, as the server turns a player in one go.
+    self._mj_data.qpos[self._heading_qpos] = h
+    self._mj_data.qvel[self._heading_dof] = 0.0
+
+  def set_dash_forces(self, force: np.ndarray) -> None:
+    """Applies (players, 2) forces in newtons for the coming cycle."""
+    self._mj_data.qfrc_applied[self._xy_dof[1:]] = force
+
+  def apply_commands(self, action: np.ndarray, noise: np.ndarray) -> None:
+    """Applies one cycle's (players, 5) commands; `noise` is (1 + players, 2) uniforms or empty."""
+    d = self._mj_data
+    actuation.apply_commands(action, d.qpos, d.qvel, d.qfrc_applied, self._xy_qpos,
+                             self._xy_dof, self._heading_qpos, self._heading_dof, noise,
+                             actuation.CONSTANTS)

@@ -1,0 +1,142 @@
+"""What each agent perceives: full (360°, exact, every cycle) or limited vision.
+
+Every agent's observation has the same fixed shape.  Objects are indexed ball
+first, then players (object i + 1 is agent i):
+
+  position  (agents, objects, 2)  last perceived world position, m
+  velocity  (agents, objects, 2)  last perceived velocity, m/cycle
+  visible   (agents, objects)     seen in this cycle's see message
+  age       (agents, objects)     cycles since last seen (inf: never yet)
+  self_position, self_velocity (agents, 2) and self_heading (agents,): exact
+
+An agent's own slot always holds its exact state.
+"""
+
+import collections
+
+import numpy as np
+from dm_env import specs
+
+from keepaway_mj import params
+
+VISION = params.VISION
+CYCLE_MS = round(params.TIMING.cycle_s * 1000)
+PHASE_MS = 50          # sees are 150 ms apart; agents' see clocks differ by 50 ms steps
+EPS = 1e-10            # the server's guard before log(d)
+
+
+def observation_spec(agents: int):
+  """The exact spec of the observation dict for `agents` players."""
+  objects = agents + 1
+  shapes = collections.OrderedDict([
+      ("position", ((agents, objects, 2), np.float64)),
+      ("velocity", ((agents, objects, 2), np.float64)),
+      ("visible", ((agents, objects), np.bool_)),
+      ("age", ((agents, objects), np.float64)),
+      ("self_position", ((agents, 2), np.float64)),
+      ("self_velocity", ((agents, 2), np.float64)),
+      ("self_heading", ((agents,), np.float64)),
+  ])
+  return collections.OrderedDict(
+      (k, specs.Array(shape, dtype, name=k)) for k, (shape, dtype) in shapes.items())
+
+
+def quantise_distance(d):
+  """The server's distance noise: ln(d) rounded to 0.1, then d rounded to 0.1 m."""
+  q = np.exp(np.round(np.log(d + EPS) / VISION.dist_log_step) * VISION.dist_log_step)
+  return np.round(q / VISION.dist_step) * VISION.dist_step
+
+
+def see_schedule(phases_ms: np.ndarray) -> np.ndarray:
+  """(3, agents) bool: whether agent a gets a see in cycle k, indexed by k mod 3.
+
+  A see sent at time t (ms) is read at the first cycle boundary at or after t;
+  an agent whose see clock starts at offset phase sees at phase + 150·m.
+  """
+  k = np.arange(3, 6)[:, None]           # cycles 3, 4, 5: rows for k mod 3 = 0, 1, 2
+  later = np.floor((CYCLE_MS * k - phases_ms) / VISION.see_period_ms)
+  earlier = np.floor((CYCLE_MS * (k - 1) - phases_ms) / VISION.see_period_ms)
+  return later > earlier
+
+
+class _Vision:
+  """Shared output assembly."""
+
+  def __init__(self, agents: int):
+    self.agents = agents
+    self._own = (np.arange(agents), np.arange(agents) + 1)
+
+  def _observation(self, position, velocity, visible, age, pos, vel, heading):
+    return collections.OrderedDict([
+        ("position", position), ("velocity", velocity), ("visible", visible), ("age", age),
+        ("self_position", pos[1:].copy()), ("self_velocity", vel[1:].copy()),
+        ("self_heading", heading.copy()),
+    ])
+
+
+class FullVision(_Vision):
+  """360°, noise-free, every cycle: every agent sees the true state."""
+
+  def reset(self, rng, pos, vel, heading):
+    del rng
+    return self.observe(0, pos, vel, heading)
+
+  def observe(self, cycle, pos, vel, heading):
+    del cycle
+    n = self.agents
+    return self._observation(
+        np.repeat(pos[None], n, axis=0), np.repeat(vel[None], n, axis=0),
+        np.ones((n, n + 1), bool), np.zeros((n, n + 1)), pos, vel, heading)
+
+
+class LimitedVision(_Vision):
+  """The server's vision: a 90° cone, 3 m all round, quantised, a see every 150 ms.
+
+  A see reports the state at the cycle boundary where it is read.  Distances are
+  quantised logarithmically and directions rounded to 1°; a perceived velocity is
+  the true one scaled by the same distance error (d_q/d), as the server's
+  distance-change report is.  Between sees each agent keeps its last perceptions.
+  """
+
+  def reset(self, rng, pos, vel, heading):
+    n = self.agents
+    self._schedule = see_schedule(rng.integers(0, VISION.see_period_ms // PHASE_MS, n) * PHASE_MS)
+    self._position = np.zeros((n, n + 1, 2))
+    self._velocity = np.zeros((n, n + 1, 2))
+    self._last_seen = np.full((n, n + 1), -np.inf)
+    # Every agent gets its first see as the episode starts.
+    return self._see(0, np.ones(n, bool), pos, vel, heading)
+
+  def observe(self, cycle, pos, vel, heading):
+    return self._see(cycle, self._schedule[cycle % 3], pos, vel, heading)
+
+  def _see(self, cycle, sees, pos, vel, heading):
+    n = self.agents
+    visible = np.zeros((n, n + 1), bool)
+    if sees.any():
+      rel = pos[None, :, :] - pos[1:, None, :]
+      d = np.sqrt(np.einsum("ijk,ijk->ij", rel, rel))
+      direction = np.arctan2(rel[..., 1], rel[..., 0]) - heading[:, None]
+      direction = (direction + np.pi) % (2 * np.pi) - np.pi
+      in_view = ((np.abs(direction) <= np.radians(VISION.cone_deg / 2))
+                 | (d <= VISION.visible_distance))
+      visible = in_view & sees[:, None]
+      visible[self._own] = False
+      dq = quantise_distance(d)
+      step = np.radians(VISION.dir_step_deg)
+      angle = np.round(direction / step) * step + heading[:, None]
+      seen_pos = pos[1:, None, :] + dq[..., None] * np.stack([np.cos(angle), np.sin(angle)], -1)
+      seen_vel = vel[None, :, :] * (dq / np.maximum(d, EPS))[..., None]
+      self._position[visible] = seen_pos[visible]
+      self._velocity[visible] = seen_vel[visible]
+      self._last_seen[visible] = cycle
+    own = self._own
+    self._position[own] = pos[1:]
+    self._velocity[own] = vel[1:]
+    self._last_seen[own] = cycle
+    visible[own] = True
+    return self._observation(self._position.copy(), self._velocity.copy(), visible,
+                             cycle - self._last_seen, pos, vel, heading)
+
+
+VISIONS = {"full": FullVision, "limited": LimitedVision}

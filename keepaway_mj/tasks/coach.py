@@ -1,6 +1,7 @@
 """The omniscient coach: start positions and the keepaway referee."""
 
 import numpy as np
+from numba import njit
 
 from keepaway_mj import params
 
@@ -46,6 +47,21 @@ class CornerStart:
     return CORNERS[corner] * (self.half - inset)
 
 
+@njit(cache=True)
+def teams_in_range(positions, keepers, radius):
+  """(any keeper, any taker) within `radius` of the ball, from (1 + players, 2) positions."""
+  keeper_near, taker_near = False, False
+  r2 = radius * radius
+  for i in range(1, positions.shape[0]):
+    dx, dy = positions[i, 0] - positions[0, 0], positions[i, 1] - positions[0, 1]
+    if dx * dx + dy * dy <= r2:
+      if i <= keepers:
+        keeper_near = True
+      else:
+        taker_near = True
+  return keeper_near, taker_near
+
+
 class Referee:
   """The keepaway referee: ends an episode when the ball is out or taken.
 
@@ -66,10 +82,9 @@ class Referee:
     ball = positions[0]
     if abs(ball[0]) >= self.half or abs(ball[1]) >= self.half:
       return "out"
-    d = positions[1:] - ball
-    near = np.einsum("ij,ij->i", d, d) <= params.KICKABLE_RADIUS ** 2
-    if near[self.keepers:].any():
+    keeper_near, taker_near = teams_in_range(positions, self.keepers, params.KICKABLE_RADIUS)
+    if taker_near:
       self.taken_counter += 1
-    elif near[:self.keepers].any():
+    elif keeper_near:
       self.taken_counter = 0
     return "taken" if self.taken_counter >= COACH.taken_cycles else None

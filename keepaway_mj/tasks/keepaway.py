@@ -91,8 +91,9 @@ class Keepaway(control.Task):
 
   def before_step(self, action, physics):
     """Applies the players' commands, the speed caps and the movement noise."""
+    action = self.parse_action(action)   # before any draw, so a bad action changes nothing
     noise = self.random.random((self.players + 1, 2)) if self.noise else _NO_NOISE
-    physics.apply_commands(self.parse_action(action), noise)
+    physics.apply_commands(action, noise)
 
   def after_step(self, physics):
     """Runs the referee and the players' vision on the new state."""

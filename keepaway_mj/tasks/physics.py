@@ -52,9 +52,8 @@ class Physics(engine.Physics):
     return self._mj_data.qvel[self._xy_dof] * self._cycle_s
 
   def headings(self) -> np.ndarray:
-    """(players,) body headings in radians, wrapped to [-pi, pi)."""
-    h = self._mj_data.qpos[self._heading_qpos]
-    return (h + np.pi) % (2 * np.pi) - np.pi
+    """(players,) body headings in radians, in [-pi, pi)."""
+    return self._mj_data.qpos[self._heading_qpos]
 
   def set_positions(self, xy: np.ndarray) -> None:
     self._mj_data.qpos[self._xy_qpos] = xy
@@ -64,8 +63,9 @@ class Physics(engine.Physics):
     self._mj_data.qvel[self._xy_dof] = v / self._cycle_s
 
   def set_headings(self, h: np.ndarray) -> None:
-    # Headings are set kinematically, as the server turns a player in one go.
-    self._mj_data.qpos[self._heading_qpos] = h
+    # Headings are set kinematically, as the server turns a player in one go, and
+    # kept wrapped (the command kernel wraps too) so reading them costs nothing.
+    self._mj_data.qpos[self._heading_qpos] = (np.asarray(h) + np.pi) % (2 * np.pi) - np.pi
     self._mj_data.qvel[self._heading_dof] = 0.0
 
   def set_dash_forces(self, force: np.ndarray) -> None:

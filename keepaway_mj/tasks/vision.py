@@ -13,9 +13,11 @@ An agent's own slot always holds its exact state.
 """
 
 import collections
+import math
 
 import numpy as np
 from dm_env import specs
+from numba import njit
 
 from keepaway_mj import params
 
@@ -23,6 +25,10 @@ VISION = params.VISION
 CYCLE_MS = round(params.TIMING.cycle_s * 1000)
 PHASE_MS = 50          # sees are 150 ms apart; agents' see clocks differ by 50 ms steps
 EPS = 1e-10            # the server's guard before log(d)
+# Kernels take params' numbers as arguments: numba's on-disk cache is keyed on this
+# file alone, so a global baked in would survive an edit of params.py.
+HALF_CONE = math.radians(VISION.cone_deg / 2)
+DIR_STEP = math.radians(VISION.dir_step_deg)
 
 
 def observation_spec(agents: int):
@@ -41,10 +47,39 @@ def observation_spec(agents: int):
       (k, specs.Array(shape, dtype, name=k)) for k, (shape, dtype) in shapes.items())
 
 
-def quantise_distance(d):
+@njit(cache=True)
+def quantise_distance(d, log_step=VISION.dist_log_step, step=VISION.dist_step):
   """The server's distance noise: ln(d) rounded to 0.1, then d rounded to 0.1 m."""
-  q = np.exp(np.round(np.log(d + EPS) / VISION.dist_log_step) * VISION.dist_log_step)
-  return np.round(q / VISION.dist_step) * VISION.dist_step
+  q = math.exp(np.rint(math.log(d + EPS) / log_step) * log_step)
+  return np.rint(q / step) * step
+
+
+@njit(cache=True)
+def _see_kernel(cycle, sees, pos, vel, heading, position, velocity, last_seen, visible,
+                half_cone, visible_distance, dir_step, log_step, step):
+  """Updates each seeing agent's perceptions of every other object in place."""
+  agents, objects = heading.shape[0], pos.shape[0]
+  for i in range(agents):
+    if not sees[i]:
+      continue
+    px, py, h = pos[i + 1, 0], pos[i + 1, 1], heading[i]
+    for j in range(objects):
+      if j == i + 1:
+        continue
+      dx, dy = pos[j, 0] - px, pos[j, 1] - py
+      d = math.sqrt(dx * dx + dy * dy)
+      direction = (math.atan2(dy, dx) - h + math.pi) % (2.0 * math.pi) - math.pi
+      if abs(direction) > half_cone and d > visible_distance:
+        continue
+      dq = quantise_distance(d, log_step, step)
+      angle = np.rint(direction / dir_step) * dir_step + h
+      position[i, j, 0] = px + dq * math.cos(angle)
+      position[i, j, 1] = py + dq * math.sin(angle)
+      scale = dq / max(d, EPS)
+      velocity[i, j, 0] = vel[j, 0] * scale
+      velocity[i, j, 1] = vel[j, 1] * scale
+      last_seen[i, j] = cycle
+      visible[i, j] = True
 
 
 def see_schedule(phases_ms: np.ndarray) -> np.ndarray:
@@ -112,24 +147,10 @@ class LimitedVision(_Vision):
 
   def _see(self, cycle, sees, pos, vel, heading):
     n = self.agents
-    visible = np.zeros((n, n + 1), bool)
-    if sees.any():
-      rel = pos[None, :, :] - pos[1:, None, :]
-      d = np.sqrt(np.einsum("ijk,ijk->ij", rel, rel))
-      direction = np.arctan2(rel[..., 1], rel[..., 0]) - heading[:, None]
-      direction = (direction + np.pi) % (2 * np.pi) - np.pi
-      in_view = ((np.abs(direction) <= np.radians(VISION.cone_deg / 2))
-                 | (d <= VISION.visible_distance))
-      visible = in_view & sees[:, None]
-      visible[self._own] = False
-      dq = quantise_distance(d)
-      step = np.radians(VISION.dir_step_deg)
-      angle = np.round(direction / step) * step + heading[:, None]
-      seen_pos = pos[1:, None, :] + dq[..., None] * np.stack([np.cos(angle), np.sin(angle)], -1)
-      seen_vel = vel[None, :, :] * (dq / np.maximum(d, EPS))[..., None]
-      self._position[visible] = seen_pos[visible]
-      self._velocity[visible] = seen_vel[visible]
-      self._last_seen[visible] = cycle
+    visible = np.zeros((n, n + 1), np.bool_)
+    _see_kernel(cycle, sees, pos, vel, heading, self._position, self._velocity,
+                self._last_seen, visible, HALF_CONE, VISION.visible_distance, DIR_STEP,
+                VISION.dist_log_step, VISION.dist_step)
     own = self._own
     self._position[own] = pos[1:]
     self._velocity[own] = vel[1:]

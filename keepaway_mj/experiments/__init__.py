@@ -1,0 +1,1 @@
+"""Experiments: runs of the keepaway task that write or print their results."""

@@ -7,7 +7,6 @@ them for MuJoCo, which works in seconds.
 """
 
 import dataclasses
-import math
 
 
 @dataclasses.dataclass(frozen=True)
@@ -116,16 +115,3 @@ def dash_force(accel: float, body: Body = PLAYER, timing: Timing = TIMING) -> fl
   """
   terminal_m_per_cycle = accel / (1.0 - body.decay)
   return damping(body, timing) * terminal_m_per_cycle / timing.cycle_s
-
-
-def quantise(value, step):
-  """The server's Quantize: round to the nearest multiple of `step`."""
-  return round(value / step) * step
-
-
-def ball_travel(speed: float, body: Body = BALL) -> float:
-  """Server distance (m) a ball at `speed` m/cycle rolls until it stops."""
-  return speed / (1.0 - body.decay)
-
-
-assert math.isclose(KICKABLE_RADIUS, 1.085)

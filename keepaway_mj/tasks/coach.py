@@ -22,7 +22,7 @@ class CornerStart:
     self.keepers, self.takers, self.half = keepers, takers, region / 2
 
   def __call__(self, rng: np.random.Generator):
-    """Returns (positions (1 + players, 2), headings (players,), corner of each keeper or -1)."""
+    """Returns positions (1 + players, 2) and headings (players,)."""
     corners = rng.permutation(4)
     taker_corner, keeper_corners = corners[0], corners[1:]
     n_corner_keepers = min(self.keepers, 3)
@@ -40,7 +40,7 @@ class CornerStart:
     ball_keeper = rng.integers(n_corner_keepers)
     ball = self._inward(keeper_corner[ball_keeper], np.full(2, COACH.ball_inset))
     headings = np.arctan2(-players[:, 1], -players[:, 0])
-    return np.vstack([ball, players]), headings, keeper_corner
+    return np.vstack([ball, players]), headings
 
   def _inward(self, corner, inset):
     """The point `inset` metres in from `corner` along each axis."""

@@ -59,7 +59,7 @@ class Keepaway(control.Task):
 
   def initialize_episode(self, physics):
     """The coach's reset: players in their corners, the ball at rest near a keeper."""
-    positions, headings, _ = self.start(self.random)
+    positions, headings = self.start(self.random)
     velocities = np.zeros_like(positions)
     physics.set_positions(positions)
     physics.set_velocities(velocities)

@@ -115,3 +115,37 @@ def dash_force(accel: float, body: Body = PLAYER, timing: Timing = TIMING) -> fl
   """
   terminal_m_per_cycle = accel / (1.0 - body.decay)
   return damping(body, timing) * terminal_m_per_cycle / timing.cycle_s
+
+
+@dataclasses.dataclass(frozen=True)
+class Framework:
+  """Numbers of the keepaway player framework's skills (reference, "Skills")."""
+
+  hold_distance: float = 0.875          # m from the body centre to the held ball
+  shield_range: float = 5.0             # shield when the nearest opponent is this close, m
+  shield_step_deg: float = 45.0         # the held ball moves round the body at most this per cycle
+  pass_arrival_speed: float = 1.2       # m/cycle at the receiver
+  getopen_grid: int = 5                 # candidates per side
+  getopen_span: float = 0.7             # of the region, centred
+  pass_cone: float = 0.3                # perpendicular / along-line distance that blocks a pass
+  hand2001_hold_range: float = 10.0     # no taker this close: hold
+  hand2005_hold_range: float = 5.0
+  hand2005_threshold: float = 90.0      # metres ×4 plus degrees
+  hand2005_dist_weight: float = 4.0
+  confidence_decay: float = 0.95        # per cycle since an object was last seen
+  lost_confidence: float = 0.7          # below this an object counts as lost and is looked for
+  intercept_horizon: int = 60           # cycles of ball path predicted
+
+
+FRAMEWORK = Framework()
+
+
+def substep_displacement(decay: float, timing: Timing = TIMING) -> float:
+  """Metres an object starting a cycle at 1 m/cycle moves in that cycle, under MuJoCo damping.
+
+  Implicit damping multiplies the speed by q = decay^(1/n) each substep before the
+  position moves, so the cycle covers (1/n)·Σ q^i, i = 1..n, of the starting speed.
+  """
+  n = timing.substeps
+  q = decay ** (1.0 / n)
+  return sum(q ** i for i in range(1, n + 1)) / n

@@ -17,7 +17,8 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from keepaway_mj import params
+from keepaway_mj import params, server
+from keepaway_mj.server import clip_norm, wrap_angle
 
 
 class Constants(NamedTuple):
@@ -60,32 +61,10 @@ CONSTANTS = Constants(
 
 
 @njit(cache=True)
-def wrap_angle(a):
-  """Wraps an angle to [-pi, pi)."""
-  return (a + math.pi) % (2.0 * math.pi) - math.pi
-
-
-@njit(cache=True)
-def clip_norm(x, y, limit):
-  """Scales the vector (x, y) down to norm `limit` if it is longer."""
-  norm = math.sqrt(x * x + y * y)
-  if norm <= limit:
-    return x, y
-  return x * limit / norm, y * limit / norm
-
-
-@njit(cache=True)
 def kick_effectiveness(distance, angle, c):
-  """The server's kick factor f in [0.5, 1].
-
-  Args:
-    distance: centre-to-centre player–ball distance, m (within the kickable radius).
-    angle: ball direction relative to the body heading, radians.
-    c: `Constants`.
-  """
-  gap = max(distance - c.touch, 0.0)
-  return (1.0 - c.kick_dir_weight * abs(angle) / math.pi
-          - c.kick_dist_weight * gap / c.kickable_margin)
+  """The server's kick factor f in [0.5, 1] for a ball `distance` m away, `angle` rad off the heading."""
+  return server.kick_effectiveness(distance, angle, c.touch, c.kickable_margin,
+                                   c.kick_dir_weight, c.kick_dist_weight)
 
 
 @njit(cache=True)

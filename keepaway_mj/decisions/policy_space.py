@@ -1,0 +1,157 @@
+"""The policy space of Figure 2, applied to every forward every cycle, and the takers' play.
+
+For a forward:
+  a teammate has the ball or can reach it sooner  -> GetOpen
+  else, the ball is not kickable                  -> GoToBall
+  else it is a decision step: the decision policy picks Hold (0) or Pass(k), k counted
+  from the nearest teammate.
+A pass that takes several kicks carries on without new decisions.  Each forward
+judges all of this from its own world model.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+from numba import njit
+
+from keepaway_mj.decisions.state_variables import state_variables
+from keepaway_mj.skills import DECIDE, GETOPEN, GOTOBALL, HOLD, PASS, constants
+from keepaway_mj.skills.getopen import get_open
+from keepaway_mj.skills.gotoball import intercept
+from keepaway_mj.skills.holdball import hold_ball
+from keepaway_mj.skills.kicking import dash_to_stop, dash_toward, turn_to
+from keepaway_mj.skills.look import look_angle
+from keepaway_mj.skills.passball import pass_ball
+from keepaway_mj.skills.taker import nearest, taker_command
+from keepaway_mj.skills.worldmodel import WorldModel
+
+
+@njit(cache=True)
+def keeper_command(me, pos, vel, heading, keepers, passing_to, c, out):
+  """Fills `out` with keeper object `me`'s [dash, kick] from its beliefs; returns its skill.
+
+  `passing_to` holds the target object of a pass under way, or −1; it is cleared
+  once the ball is out of the passer's reach.
+  """
+  i = me - 1
+  bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
+  mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
+  r2 = c.kickable_radius ** 2
+  my_d = (mx - bx) ** 2 + (my - by) ** 2
+  if passing_to[i] > 0:
+    if my_d <= r2:
+      to = passing_to[i]
+      out[0], out[1] = dash_to_stop(mvx, mvy, c)
+      out[2], out[3], _ = pass_ball(mx, my, heading, bx, by, bvx, bvy, pos[to, 0], pos[to, 1], c)
+      return PASS
+    passing_to[i] = -1
+  my_t, _, _ = intercept(mx, my, mvx, mvy, bx, by, bvx, bvy, c)
+  mate_has, sooner = False, False
+  lead_t, lead_x, lead_y = math.inf, bx, by
+  for j in range(1, keepers + 1):
+    if j == me:
+      continue
+    d = (pos[j, 0] - bx) ** 2 + (pos[j, 1] - by) ** 2
+    if d <= r2 and (d < my_d or (d == my_d and j < me)):
+      mate_has = True
+    t, x, y = intercept(pos[j, 0], pos[j, 1], vel[j, 0], vel[j, 1], bx, by, bvx, bvy, c)
+    if t < my_t or (t == my_t and j < me):
+      sooner = True
+    if t < lead_t:
+      lead_t, lead_x, lead_y = t, x, y
+  if my_d <= r2 and not mate_has:
+    out[0], out[1] = dash_to_stop(mvx, mvy, c)
+    return DECIDE
+  if mate_has or sooner:
+    # The expected pass origin: the ball, or where the fastest teammate will take it.
+    ox, oy = (bx, by) if mate_has else (lead_x, lead_y)
+    x, y = get_open(me, pos, ox, oy, keepers + 1, c)
+    out[0], out[1] = dash_toward(mx, my, mvx, mvy, x, y, c)
+    return GETOPEN
+  _, x, y = intercept(mx, my, mvx, mvy, bx, by, bvx, bvy, c)
+  out[0], out[1] = dash_toward(mx, my, mvx, mvy, x, y, c)
+  return GOTOBALL
+
+
+@njit(cache=True)
+def team_cycle(belief_pos, belief_vel, confidence, heading, speed, keepers, passing_to, c,
+               modes, commands):
+  """Every player's command and skill for one cycle, each from its own beliefs."""
+  for i in range(heading.shape[0]):
+    me = i + 1
+    pos, vel = belief_pos[i], belief_vel[i]
+    commands[i, :] = 0.0
+    if i < keepers:
+      modes[i] = keeper_command(me, pos, vel, heading[i], keepers, passing_to, c, commands[i])
+    else:
+      modes[i] = taker_command(me, pos, vel, heading[i], keepers, c, commands[i])
+    commands[i, 4] = turn_to(heading[i], look_angle(me, pos, confidence[i], heading[i], c),
+                             speed[i], c)
+
+
+@njit(cache=True)
+def possession_command(me, action, teammates, pos, vel, heading, keepers, passing_to, c, out):
+  """Carries out a decision: Hold (0) or Pass(k) to teammates[k − 1]; returns the skill."""
+  bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
+  mx, my = pos[me, 0], pos[me, 1]
+  if action == 0:
+    opp = nearest(pos, mx, my, keepers + 1, pos.shape[0])
+    out[2], out[3] = hold_ball(mx, my, heading, bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1], c)
+    return HOLD
+  to = teammates[action - 1]
+  passing_to[me - 1] = to
+  out[2], out[3], _ = pass_ball(mx, my, heading, bx, by, bvx, bvy, pos[to, 0], pos[to, 1], c)
+  return PASS
+
+
+@dataclasses.dataclass(frozen=True)
+class Decision:
+  """One decision step: which forward, its state variables, the action, the cycle."""
+
+  forward: int
+  state: np.ndarray
+  action: int
+  cycle: int
+
+
+class Team:
+  """All players: keepers in the Figure-2 policy space with a decision policy, and the takers.
+
+  Args:
+    keepers, takers, region: the task's sizes.
+    policy: a `DecisionPolicy`, asked at every decision step.
+  """
+
+  def __init__(self, keepers: int, takers: int, region: float, policy):
+    self.keepers, self.takers, self.policy = keepers, takers, policy
+    self.c = constants.make(region)
+    self.world = WorldModel(keepers + takers, self.c)
+    self.modes = np.zeros(keepers + takers, np.int64)
+    self.commands = np.zeros((keepers + takers, 5))
+    self.passing_to = np.full(keepers, -1, np.int64)
+
+  def reset(self) -> None:
+    """Forgets any pass under way, for a new episode."""
+    self.passing_to[:] = -1
+
+  def act(self, observation, cycle: int):
+    """Returns (commands (players, 5), decisions made this cycle)."""
+    world = self.world
+    world.update(observation)
+    v = observation["self_velocity"]
+    speed = np.sqrt(v[:, 0] ** 2 + v[:, 1] ** 2)
+    team_cycle(world.position, world.velocity, world.confidence, world.heading, speed,
+               self.keepers, self.passing_to, self.c, self.modes, self.commands)
+    decisions = []
+    for i in np.flatnonzero(self.modes[:self.keepers] == DECIDE):
+      state, teammates = state_variables(world.position[i], i + 1, self.keepers)
+      action = self.policy.decide(state, int(i), cycle)
+      if not 0 <= action < self.keepers:
+        raise ValueError(f"decision policy {type(self.policy).__name__} returned action "
+                         f"{action!r}; it must be 0 (hold) .. {self.keepers - 1} (pass)")
+      self.modes[i] = possession_command(i + 1, action, teammates, world.position[i],
+                                         world.velocity[i], world.heading[i], self.keepers,
+                                         self.passing_to, self.c, self.commands[i])
+      decisions.append(Decision(int(i), state, int(action), cycle))
+    return self.commands, decisions

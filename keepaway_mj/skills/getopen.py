@@ -1,0 +1,54 @@
+"""GetOpen: move to the least congested grid point that a pass can reach unblocked.
+
+Candidates are a 5×5 grid over the central 70% of the region.  A point counts only
+if no taker lies in the cone from the expected pass origin to it (perpendicular
+distance under 0.3 × the along-line distance, and between the two); among those the
+lowest sum of 1/distance to every other player wins.  If none counts: the centre.
+"""
+
+import math
+
+from numba import njit
+
+
+@njit(cache=True)
+def pass_blocked(origin_x, origin_y, x, y, pos, takers_from, c):
+  """Whether any taker (objects takers_from..) stands in the pass cone from origin to (x, y)."""
+  dx, dy = x - origin_x, y - origin_y
+  length = math.sqrt(dx * dx + dy * dy)
+  if length < 1e-9:
+    return False
+  ux, uy = dx / length, dy / length
+  for j in range(takers_from, pos.shape[0]):
+    tx, ty = pos[j, 0] - origin_x, pos[j, 1] - origin_y
+    along = tx * ux + ty * uy
+    if 0.0 < along < length and abs(tx * uy - ty * ux) < c.pass_cone * along:
+      return True
+  return False
+
+
+@njit(cache=True)
+def congestion(x, y, pos, me):
+  """Sum over every player but `me` (an object index) of 1/distance to (x, y)."""
+  total = 0.0
+  for j in range(1, pos.shape[0]):
+    if j != me:
+      total += 1.0 / max(math.sqrt((pos[j, 0] - x) ** 2 + (pos[j, 1] - y) ** 2), 0.1)
+  return total
+
+
+@njit(cache=True)
+def get_open(me, pos, origin_x, origin_y, takers_from, c):
+  """The point (x, y) player object `me` should get open at, given the expected pass origin."""
+  best_x, best_y, best = 0.0, 0.0, math.inf
+  n = c.getopen_grid
+  for a in range(n):
+    for b in range(n):
+      x = -c.getopen_half_span + 2.0 * c.getopen_half_span * a / (n - 1)
+      y = -c.getopen_half_span + 2.0 * c.getopen_half_span * b / (n - 1)
+      if pass_blocked(origin_x, origin_y, x, y, pos, takers_from, c):
+        continue
+      score = congestion(x, y, pos, me)
+      if score < best:
+        best_x, best_y, best = x, y, score
+  return best_x, best_y

@@ -9,12 +9,13 @@ A pass that takes several kicks carries on without new decisions.  Each forward
 judges all of this from its own world model.
 """
 
-import dataclasses
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
+from keepaway_mj.decisions.state_variables import count as state_variables_count
 from keepaway_mj.decisions.state_variables import state_variables
 from keepaway_mj.skills import DECIDE, GETOPEN, GOTOBALL, HOLD, PASS, constants
 from keepaway_mj.skills.getopen import get_open
@@ -24,7 +25,7 @@ from keepaway_mj.skills.kicking import dash_to_stop, dash_toward, turn_to
 from keepaway_mj.skills.look import look_angle
 from keepaway_mj.skills.passball import pass_ball
 from keepaway_mj.skills.taker import nearest, taker_command
-from keepaway_mj.skills.worldmodel import WorldModel
+from keepaway_mj.skills.worldmodel import WorldModel, believe
 
 
 @njit(cache=True)
@@ -46,7 +47,7 @@ def keeper_command(me, pos, vel, heading, keepers, passing_to, c, out):
       out[2], out[3], _ = pass_ball(mx, my, heading, bx, by, bvx, bvy, pos[to, 0], pos[to, 1], c)
       return PASS
     passing_to[i] = -1
-  my_t, _, _ = intercept(mx, my, mvx, mvy, bx, by, bvx, bvy, c)
+  my_t, my_x, my_y = intercept(mx, my, mvx, mvy, bx, by, bvx, bvy, c)
   mate_has, sooner = False, False
   lead_t, lead_x, lead_y = math.inf, bx, by
   for j in range(1, keepers + 1):
@@ -55,11 +56,12 @@ def keeper_command(me, pos, vel, heading, keepers, passing_to, c, out):
     d = (pos[j, 0] - bx) ** 2 + (pos[j, 1] - by) ** 2
     if d <= r2 and (d < my_d or (d == my_d and j < me)):
       mate_has = True
-    t, x, y = intercept(pos[j, 0], pos[j, 1], vel[j, 0], vel[j, 1], bx, by, bvx, bvy, c)
+    # Only whether a teammate beats me matters, so its search stops at my time.
+    t, x, y = intercept(pos[j, 0], pos[j, 1], vel[j, 0], vel[j, 1], bx, by, bvx, bvy, c, my_t)
     if t < my_t or (t == my_t and j < me):
       sooner = True
-    if t < lead_t:
-      lead_t, lead_x, lead_y = t, x, y
+      if t < lead_t:
+        lead_t, lead_x, lead_y = t, x, y
   if my_d <= r2 and not mate_has:
     out[0], out[1] = dash_to_stop(mvx, mvy, c)
     return DECIDE
@@ -69,25 +71,36 @@ def keeper_command(me, pos, vel, heading, keepers, passing_to, c, out):
     x, y = get_open(me, pos, ox, oy, keepers + 1, c)
     out[0], out[1] = dash_toward(mx, my, mvx, mvy, x, y, c)
     return GETOPEN
-  _, x, y = intercept(mx, my, mvx, mvy, bx, by, bvx, bvy, c)
-  out[0], out[1] = dash_toward(mx, my, mvx, mvy, x, y, c)
+  out[0], out[1] = dash_toward(mx, my, mvx, mvy, my_x, my_y, c)
   return GOTOBALL
 
 
 @njit(cache=True)
-def team_cycle(belief_pos, belief_vel, confidence, heading, speed, keepers, passing_to, c,
-               modes, commands):
-  """Every player's command and skill for one cycle, each from its own beliefs."""
+def team_cycle(obs_pos, obs_vel, age, self_vel, heading, keepers, passing_to, c,
+               belief_pos, belief_vel, confidence, modes, commands, states, teammates):
+  """Every player's beliefs, command and skill for one cycle, each from its own observation.
+
+  For each forward at a decision step it also fills its state variables and its
+  teammates from nearest to farthest.  Returns how many forwards must decide.  One
+  kernel for the whole team, since each numba call costs about a microsecond.
+  """
+  believe(obs_pos, obs_vel, age, 1, c, belief_pos, belief_vel, confidence)
+  deciding = 0
   for i in range(heading.shape[0]):
     me = i + 1
     pos, vel = belief_pos[i], belief_vel[i]
     commands[i, :] = 0.0
     if i < keepers:
       modes[i] = keeper_command(me, pos, vel, heading[i], keepers, passing_to, c, commands[i])
+      if modes[i] == DECIDE:
+        states[i], teammates[i] = state_variables(pos, me, keepers)
+        deciding += 1
     else:
       modes[i] = taker_command(me, pos, vel, heading[i], keepers, c, commands[i])
+    speed = math.sqrt(self_vel[i, 0] ** 2 + self_vel[i, 1] ** 2)
     commands[i, 4] = turn_to(heading[i], look_angle(me, pos, confidence[i], heading[i], c),
-                             speed[i], c)
+                             speed, c)
+  return deciding
 
 
 @njit(cache=True)
@@ -105,8 +118,7 @@ def possession_command(me, action, teammates, pos, vel, heading, keepers, passin
   return PASS
 
 
-@dataclasses.dataclass(frozen=True)
-class Decision:
+class Decision(NamedTuple):
   """One decision step: which forward, its state variables, the action, the cycle."""
 
   forward: int
@@ -130,6 +142,8 @@ class Team:
     self.modes = np.zeros(keepers + takers, np.int64)
     self.commands = np.zeros((keepers + takers, 5))
     self.passing_to = np.full(keepers, -1, np.int64)
+    self.states = np.zeros((keepers, state_variables_count(keepers, takers)))
+    self.teammates = np.zeros((keepers, keepers - 1), np.int64)
 
   def reset(self) -> None:
     """Forgets any pass under way, for a new episode."""
@@ -138,20 +152,25 @@ class Team:
   def act(self, observation, cycle: int):
     """Returns (commands (players, 5), decisions made this cycle)."""
     world = self.world
-    world.update(observation)
-    v = observation["self_velocity"]
-    speed = np.sqrt(v[:, 0] ** 2 + v[:, 1] ** 2)
-    team_cycle(world.position, world.velocity, world.confidence, world.heading, speed,
-               self.keepers, self.passing_to, self.c, self.modes, self.commands)
+    heading = observation["self_heading"]
+    deciding = team_cycle(
+        observation["position"], observation["velocity"], observation["age"],
+        observation["self_velocity"], heading, self.keepers, self.passing_to, self.c,
+        world.position, world.velocity, world.confidence, self.modes, self.commands,
+        self.states, self.teammates)
+    if not deciding:
+      return self.commands, ()
     decisions = []
-    for i in np.flatnonzero(self.modes[:self.keepers] == DECIDE):
-      state, teammates = state_variables(world.position[i], i + 1, self.keepers)
-      action = self.policy.decide(state, int(i), cycle)
+    for i in range(self.keepers):
+      if self.modes[i] != DECIDE:
+        continue
+      state = self.states[i].copy()
+      action = self.policy.decide(state, i, cycle)
       if not 0 <= action < self.keepers:
         raise ValueError(f"decision policy {type(self.policy).__name__} returned action "
                          f"{action!r}; it must be 0 (hold) .. {self.keepers - 1} (pass)")
-      self.modes[i] = possession_command(i + 1, action, teammates, world.position[i],
-                                         world.velocity[i], world.heading[i], self.keepers,
+      self.modes[i] = possession_command(i + 1, action, self.teammates[i], world.position[i],
+                                         world.velocity[i], heading[i], self.keepers,
                                          self.passing_to, self.c, self.commands[i])
-      decisions.append(Decision(int(i), state, int(action), cycle))
+      decisions.append(Decision(i, state, int(action), cycle))
     return self.commands, decisions

@@ -39,7 +39,7 @@ def believe(position, velocity, age, players_from, c, pos_out, vel_out, conf_out
 
 
 class WorldModel:
-  """Beliefs of every agent, refreshed from each observation."""
+  """Beliefs of every agent: position, velocity (agents, objects, 2) and confidence."""
 
   def __init__(self, agents: int, constants):
     self.c = constants
@@ -48,6 +48,6 @@ class WorldModel:
     self.confidence = np.zeros((agents, agents + 1))
 
   def update(self, observation) -> None:
+    """Refreshes every agent's beliefs from an observation."""
     believe(observation["position"], observation["velocity"], observation["age"], 1, self.c,
             self.position, self.velocity, self.confidence)
-    self.heading = observation["self_heading"]

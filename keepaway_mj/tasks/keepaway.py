@@ -12,6 +12,7 @@ import numbers
 import numpy as np
 from dm_control.rl import control
 from dm_env import specs
+from numba import njit
 
 from keepaway_mj import field, params
 from keepaway_mj.tasks.coach import CornerStart, Referee
@@ -29,6 +30,15 @@ TASKS = {
     "keepaway_3v2_limited": {"vision": "limited"},
     "keepaway_4v3": {"keepers": 4, "takers": 3, "region": 25.0},
 }
+
+
+@njit(cache=True)
+def _within_unit(a):
+  """Whether every entry is in [-1, 1] (False for NaN)."""
+  for x in a.flat:
+    if not abs(x) <= 1.0:
+      return False
+  return True
 
 
 class Keepaway(control.Task):
@@ -81,8 +91,8 @@ class Keepaway(control.Task):
       raise ValueError(
           f"action must have shape ({self.players}, 5): one {list(ACTION_FIELDS)} row per "
           f"player, keepers first, then takers; got shape {a.shape}")
-    # One comparison catches NaN, inf and out-of-range values; explain only on failure.
-    if not (np.abs(a) <= 1.0).all():
+    # One pass catches NaN, inf and out-of-range values; explain only on failure.
+    if not _within_unit(a):
       player, column = np.argwhere(~(np.abs(a) <= 1.0))[0]
       kind = "finite" if not np.isfinite(a[player, column]) else "in [-1, 1]"
       raise ValueError(f"action[{player}] ({physics_name(self, player)}) "
@@ -98,12 +108,11 @@ class Keepaway(control.Task):
   def after_step(self, physics):
     """Runs the referee and the players' vision on the new state."""
     self.cycle += 1
-    pos = physics.positions()
+    pos, vel, heading = physics.state()
     self.end_reason = self.referee(pos)
     if self.end_reason is None and self.cycle >= self.time_limit_cycles:
       self.end_reason = "time"
-    self._observation = self._vision.observe(self.cycle, pos, physics.velocities(),
-                                             physics.headings())
+    self._observation = self._vision.observe(self.cycle, pos, vel, heading)
 
   def get_observation(self, physics):
     return self._observation

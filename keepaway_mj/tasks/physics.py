@@ -4,12 +4,27 @@ Objects are indexed ball first, then keepers, then takers, so object i + 1 is
 player i.  Positions are metres, velocities m/cycle, headings radians.
 """
 
+import logging
+
 import mujoco
 import numpy as np
 from dm_control.mujoco import engine
+from dm_control.rl import control
+from numba import njit
 
 from keepaway_mj import params
 from keepaway_mj.tasks import actuation
+
+
+@njit(cache=True)
+def _read_state(qpos, qvel, xy_qpos, xy_dof, heading_qpos, cycle_s, pos, vel, heading):
+  """Copies positions, velocities (m/cycle) and headings out of MuJoCo's arrays."""
+  for i in range(xy_qpos.shape[0]):
+    for k in range(2):
+      pos[i, k] = qpos[xy_qpos[i, k]]
+      vel[i, k] = qvel[xy_dof[i, k]] * cycle_s
+  for i in range(heading_qpos.shape[0]):
+    heading[i] = qpos[heading_qpos[i]]
 
 
 class Physics(engine.Physics):
@@ -34,7 +49,9 @@ class Physics(engine.Physics):
     self._xy_dof = model.jnt_dofadr[np.array(xy)]
     self._heading_qpos = model.jnt_qposadr[np.array(heading)]
     self._heading_dof = model.jnt_dofadr[np.array(heading)]
-    self._mj_data = self.data.ptr
+    self._mj_model, self._mj_data = model, self.data.ptr
+    self._state = (np.zeros((self.players + 1, 2)), np.zeros((self.players + 1, 2)),
+                   np.zeros(self.players))
     # Velocities are stored in m/s; the server speaks m/cycle.
     self._cycle_s = params.TIMING.cycle_s
 
@@ -42,6 +59,28 @@ class Physics(engine.Physics):
   def players(self) -> int:
     """Number of players, keepers first."""
     return self.keepers + self.takers
+
+  def step(self, nstep: int = 1) -> None:
+    """Advances `nstep` substeps in one `mj_step` call.
+
+    Like dm_control's, it raises PhysicsError once MuJoCo has warned (warnings count
+    from the last reset), but with one array test instead of three.
+    """
+    mujoco.mj_step(self._mj_model, self._mj_data, nstep)
+    if self._warnings.any():
+      names = [w for w, n in zip(mujoco.mjtWarning.__members__, self._warnings) if n]
+      message = f"MuJoCo warned: {', '.join(names)}"
+      if self._warnings_cause_exception:
+        raise control.PhysicsError(message)
+      logging.warning(message)
+
+  def state(self):
+    """(positions, velocities, headings) as `positions()` etc. give them, in buffers
+    reused by the next call: the per-cycle path reads the state once, cheaply."""
+    d = self._mj_data
+    _read_state(d.qpos, d.qvel, self._xy_qpos, self._xy_dof, self._heading_qpos, self._cycle_s,
+                *self._state)
+    return self._state
 
   def positions(self) -> np.ndarray:
     """(1 + players, 2) world positions: the ball, then each player."""

@@ -109,6 +109,17 @@ class _Vision:
     ])
 
 
+@njit(cache=True)
+def _everyone_sees(pos, vel, agents):
+  """Every agent's copy of the true positions and velocities."""
+  position = np.empty((agents,) + pos.shape)
+  velocity = np.empty((agents,) + vel.shape)
+  for i in range(agents):
+    position[i] = pos
+    velocity[i] = vel
+  return position, velocity
+
+
 class FullVision(_Vision):
   """360°, noise-free, every cycle: every agent sees the true state."""
 
@@ -119,9 +130,9 @@ class FullVision(_Vision):
   def observe(self, cycle, pos, vel, heading):
     del cycle
     n = self.agents
-    return self._observation(
-        np.repeat(pos[None], n, axis=0), np.repeat(vel[None], n, axis=0),
-        np.ones((n, n + 1), bool), np.zeros((n, n + 1)), pos, vel, heading)
+    position, velocity = _everyone_sees(pos, vel, n)
+    return self._observation(position, velocity, np.ones((n, n + 1), np.bool_),
+                             np.zeros((n, n + 1)), pos, vel, heading)
 
 
 class LimitedVision(_Vision):

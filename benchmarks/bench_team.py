@@ -1,0 +1,80 @@
+"""Speed of a whole team playing: the runner with every player's skills, one core.
+
+  python benchmarks/bench_team.py [--policy hand] [--vision full] [--cycles 30000] [--repeats 3]
+
+Prints cycles per second and the real-time factor (simulated s / wall s) of the
+runner, the best of `repeats` runs, and where the time goes: the team's skills and
+decisions (`Team.act`), the task (`env.step` less physics), and the physics.
+"""
+
+import argparse
+import time
+
+import keepaway_mj  # noqa: F401  (headless MUJOCO_GL)
+from keepaway_mj import params, tasks
+from keepaway_mj.decisions import policies
+from keepaway_mj.decisions.policy_space import Team
+from keepaway_mj.experiments.runner import Runner
+
+
+def runner_rate(env, team, cycles):
+  """Cycles/s of the runner over at least `cycles` cycles (whole episodes)."""
+  runner = Runner(env, team)
+  start = time.perf_counter()
+  while runner.total_cycles < cycles:
+    runner.run_episode()
+  return runner.total_cycles / (time.perf_counter() - start)
+
+
+def breakdown(env, team, cycles):
+  """Mean µs per cycle in Team.act, in env.step and in the physics alone, timed in the loop."""
+  clock = time.perf_counter
+  physics = env.physics
+  physics_step = physics.step
+  spent = {"physics": 0.0}
+
+  def timed_step(n):
+    t = clock()
+    physics_step(n)
+    spent["physics"] += clock() - t
+
+  physics.step = timed_step
+  act = step = 0.0
+  ts = env.reset()
+  team.reset()
+  for _ in range(cycles):
+    t0 = clock()
+    commands, _ = team.act(ts.observation, env.task.cycle)
+    t1 = clock()
+    ts = env.step(commands)
+    t2 = clock()
+    act, step = act + t1 - t0, step + t2 - t1
+    if ts.last():
+      ts = env.reset()
+      team.reset()
+  del physics.step
+  scale = 1e6 / cycles
+  return act * scale, (step - spent["physics"]) * scale, spent["physics"] * scale
+
+
+def main():
+  p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+  p.add_argument("--policy", default="hand", choices=sorted(policies.POLICIES))
+  p.add_argument("--vision", default="full", choices=["full", "limited"])
+  p.add_argument("--cycles", type=int, default=30000)
+  p.add_argument("--repeats", type=int, default=3)
+  args = p.parse_args()
+  env = tasks.load(vision=args.vision, seed=0)
+  team = Team(env.task.keepers, env.task.takers, env.task.config["region"],
+              policies.make(args.policy, env.task.keepers, env.task.takers, seed=0))
+  runner_rate(env, team, 500)            # compile the numba kernels outside the timing
+  rate = max(runner_rate(env, team, args.cycles) for _ in range(args.repeats))
+  act, task, physics = breakdown(env, team, args.cycles)
+  print(f"policy={args.policy} vision={args.vision}: {rate:.0f} cycles/s, "
+        f"{rate * params.TIMING.cycle_s:.0f}x real time ({1e6 / rate:.1f} µs/cycle)")
+  print(f"  in the loop: Team.act {act:.1f} µs, env.step without physics {task:.1f} µs, "
+        f"physics (mj_step x{params.TIMING.substeps}) {physics:.1f} µs")
+
+
+if __name__ == "__main__":
+  main()

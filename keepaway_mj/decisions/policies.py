@@ -8,6 +8,7 @@ import numpy as np
 
 from keepaway_mj import params
 from keepaway_mj.decisions import state_variables
+from keepaway_mj.decisions.pass_evaluation import PassEvaluator
 
 F = params.FRAMEWORK
 
@@ -43,19 +44,6 @@ class Random(DecisionPolicy):
     return int(self.random.integers(self.keepers))
 
 
-class _StateLayout:
-  """Where each group of state variables sits, for K keepers and T takers."""
-
-  def __init__(self, keepers: int, takers: int):
-    k, t = keepers - 1, takers
-    self.k1_t1 = 1 + k                               # dist(K1,T1)
-    self.k1_mates = slice(1, 1 + k)                  # dist(K1,Ki)
-    self.mate_open = slice(1 + 2 * k + 2 * t, 1 + 3 * k + 2 * t)    # min_j dist(Ki,Tj)
-    self.mate_angle = slice(1 + 3 * k + 2 * t, 1 + 4 * k + 2 * t)   # min_j ang(Ki,K1,Tj)
-    self.mate_centre = slice(1 + k + t, 1 + 2 * k + t)              # dist(Ki,C)
-    assert self.mate_angle.stop == state_variables.count(keepers, takers)
-
-
 class HandCoded2005(DecisionPolicy):
   """The 2005 framework's rule.
 
@@ -65,7 +53,7 @@ class HandCoded2005(DecisionPolicy):
 
   def __init__(self, keepers: int, takers: int, seed=None):
     del seed
-    self.layout = _StateLayout(keepers, takers)
+    self.layout = state_variables.Layout(keepers, takers)
 
   def decide(self, state, forward, cycle):
     L = self.layout
@@ -87,8 +75,7 @@ class HandCoded2001(DecisionPolicy):
 
   def __init__(self, keepers: int, takers: int, seed=None, evaluator=None):
     del seed
-    from keepaway_mj.decisions.pass_evaluation import PassEvaluator
-    self.layout = _StateLayout(keepers, takers)
+    self.layout = state_variables.Layout(keepers, takers)
     self.evaluator = evaluator or PassEvaluator.load()
 
   def decide(self, state, forward, cycle):

@@ -27,6 +27,18 @@ def names(keepers: int, takers: int) -> list[str]:
           + [f"min_dist(K{i},T)" for i in mates] + [f"min_ang(K{i},K1,T)" for i in mates])
 
 
+class Layout:
+  """Where each group of state variables sits, for K keepers and T takers."""
+
+  def __init__(self, keepers: int, takers: int):
+    k, t = keepers - 1, takers
+    self.k1_t1 = 1 + k                                         # dist(K1,T1)
+    self.k1_mates = slice(1, 1 + k)                            # dist(K1,Ki)
+    self.mate_centre = slice(1 + k + t, 1 + 2 * k + t)         # dist(Ki,C)
+    self.mate_open = slice(1 + 2 * k + 2 * t, 1 + 3 * k + 2 * t)   # min_j dist(Ki,Tj)
+    self.mate_angle = slice(1 + 3 * k + 2 * t, 1 + 4 * k + 2 * t)  # min_j ang(Ki,K1,Tj)
+
+
 @njit(cache=True)
 def by_distance(pos, origin, first, last):
   """Object indices in [first, last), except `origin`, sorted by distance to object `origin`."""

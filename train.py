@@ -1,14 +1,15 @@
 """keepaway-mj command line.  Argument parsing only: the work is in keepaway_mj.experiments.
 
-  python train.py              # the main job (for now: the demo)
-  python train.py demo --episodes 5 --seed 0 --vision full
+  python train.py                         # the main job (for now: the demo)
+  python train.py demo --episodes 5
+  python train.py benchmarks --episodes 500 --out results/benchmarks
+  python train.py replay --policy hand --episodes 3 --rerun replay.rrd
 """
 
 import argparse
 import sys
 
 import keepaway_mj  # noqa: F401  (sets MUJOCO_GL for headless runs before dm_control loads)
-from keepaway_mj.experiments import demo
 
 
 def positive_int(text: str) -> int:
@@ -25,17 +26,37 @@ def non_negative_int(text: str) -> int:
   return value
 
 
+def add_task_flags(p: argparse.ArgumentParser) -> None:
+  p.add_argument("--seed", type=non_negative_int, default=0)
+  p.add_argument("--vision", choices=["full", "limited"], default="full")
+  p.add_argument("--keepers", type=int, default=3)
+  p.add_argument("--takers", type=int, default=2)
+  p.add_argument("--region", type=float, default=20.0, help="side of the square region, m")
+
+
 def parser() -> argparse.ArgumentParser:
+  from keepaway_mj.experiments.benchmarks import POLICIES
   p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
   sub = p.add_subparsers(dest="command")
-  d = sub.add_parser("demo", help="play a few episodes of scripted play and print their durations")
+  d = sub.add_parser("demo", help="play a few hand-coded episodes and print their durations")
   d.add_argument("--episodes", type=positive_int, default=5)
-  d.add_argument("--seed", type=non_negative_int, default=0)
-  d.add_argument("--vision", choices=["full", "limited"], default="full")
-  d.add_argument("--keepers", type=int, default=3)
-  d.add_argument("--takers", type=int, default=2)
-  d.add_argument("--region", type=float, default=20.0)
+  d.add_argument("--policy", choices=POLICIES, default="hand")
+  add_task_flags(d)
+  b = sub.add_parser("benchmarks", help="evaluate hold, random, hand and hand-2005")
+  b.add_argument("--episodes", type=positive_int, default=500, help="per policy")
+  b.add_argument("--out", default="results/benchmarks")
+  add_task_flags(b)
+  r = sub.add_parser("replay", help="record episodes of a policy for the rerun viewer")
+  r.add_argument("--policy", choices=POLICIES, default="hand")
+  r.add_argument("--episodes", type=positive_int, default=3)
+  r.add_argument("--rerun", default="replay.rrd", help="the .rrd file to write")
+  r.add_argument("--spawn", action="store_true", help="also open the rerun viewer")
+  add_task_flags(r)
   return p
+
+
+def task_overrides(args) -> dict:
+  return dict(vision=args.vision, keepers=args.keepers, takers=args.takers, region=args.region)
 
 
 def main(argv=None) -> int:
@@ -44,8 +65,22 @@ def main(argv=None) -> int:
   if args.command is None:
     args = p.parse_args(["demo"])
   try:
-    demo.main(args.episodes, args.seed, vision=args.vision, keepers=args.keepers,
-              takers=args.takers, region=args.region)
+    if args.command == "demo":
+      from keepaway_mj.experiments import demo
+      demo.main(args.episodes, args.seed, args.policy, **task_overrides(args))
+    elif args.command == "benchmarks":
+      from tqdm import tqdm
+      from keepaway_mj.experiments import benchmarks
+      with tqdm(total=args.episodes * len(benchmarks.POLICIES), unit="episode") as bar:
+        results = benchmarks.run(args.out, args.episodes, args.seed, progress=bar,
+                                 **task_overrides(args))
+      print(benchmarks.table(results))
+      print(f"wrote {args.out}/benchmarks.json and {args.out}/histograms.png")
+    elif args.command == "replay":
+      from keepaway_mj.experiments import replay
+      path = replay.record(args.policy, args.episodes, args.seed, args.rerun, spawn=args.spawn,
+                           **task_overrides(args))
+      print(f"wrote {path}; open it with: rerun {path}")
   except ValueError as e:
     p.error(str(e))
   return 0

@@ -18,10 +18,15 @@ DEFAULT_PATH = pathlib.Path(__file__).resolve().parent / "pass_evaluator.json"
 FEATURES = ("dist(K1,Kf)", "dist(Kf,C)", "min_dist(Kf,T)", "min_ang(Kf,K1,T)", "dist(K1,T1)")
 
 
+def feature_indices(f: int, layout) -> list[int]:
+  """Where the FEATURES of a pass to teammate f (0 = nearest) sit in the state variables."""
+  return [layout.k1_mates.start + f, layout.mate_centre.start + f, layout.mate_open.start + f,
+          layout.mate_angle.start + f, layout.k1_t1]
+
+
 def features(state: np.ndarray, f: int, layout) -> np.ndarray:
   """The FEATURES of a pass to teammate f (0 = nearest) from the passer's state variables."""
-  return np.array([state[layout.k1_mates][f], state[layout.mate_centre][f],
-                   state[layout.mate_open][f], state[layout.mate_angle][f], state[layout.k1_t1]])
+  return state[feature_indices(f, layout)]
 
 
 class PassEvaluator:
@@ -41,9 +46,6 @@ class PassEvaluator:
     """P(success) for feature rows x (..., len(FEATURES))."""
     z = ((np.asarray(x) - self.mean) / self.std) @ self.weights + self.bias
     return 1.0 / (1.0 + np.exp(-z))
-
-  def success_probability(self, state, f, layout) -> float:
-    return float(self.probability(features(state, f, layout)))
 
   @classmethod
   def fit(cls, x: np.ndarray, y: np.ndarray, l2: float = 1e-3, meta=None) -> "PassEvaluator":

@@ -5,9 +5,10 @@ index from the forward's state variables; `end_episode(cycle)` tells it an episo
 """
 
 import numpy as np
+from numba import njit
 
 from keepaway_mj import params
-from keepaway_mj.decisions import state_variables
+from keepaway_mj.decisions import pass_evaluation, state_variables
 from keepaway_mj.decisions.pass_evaluation import PassEvaluator
 
 F = params.FRAMEWORK
@@ -44,6 +45,40 @@ class Random(DecisionPolicy):
     return int(self.random.integers(self.keepers))
 
 
+@njit(cache=True)
+def _hand2005(state, k1_t1, mate_open, mate_angle, hold_range, dist_weight, threshold):
+  """The 2005 rule on one state vector; returns the action."""
+  if state[k1_t1] > hold_range:
+    return 0
+  best, best_score = 0, -np.inf
+  for i in range(mate_open.shape[0]):
+    score = dist_weight * state[mate_open[i]] + state[mate_angle[i]]
+    if score > best_score:
+      best, best_score = i, score
+  return best + 1 if best_score > threshold else 0
+
+
+@njit(cache=True)
+def _hand2001(state, k1_t1, mate_open, features, mean, std, weights, bias, hold_range):
+  """The 2001 rule on one state vector; `features` are the evaluator's (mates, 5) indices."""
+  if state[k1_t1] > hold_range:
+    return 0
+  f, best = 0, -np.inf
+  for i in range(mate_open.shape[0]):
+    if state[mate_open[i]] > best:
+      f, best = i, state[mate_open[i]]
+  if best <= state[k1_t1]:
+    return 0
+  z = bias
+  for n in range(features.shape[1]):
+    z += weights[n] * (state[features[f, n]] - mean[n]) / std[n]
+  return f + 1 if z >= 0.0 else 0          # σ(z) ≥ 0.5
+
+
+def _indices(part: slice) -> np.ndarray:
+  return np.arange(part.start, part.stop)
+
+
 class HandCoded2005(DecisionPolicy):
   """The 2005 framework's rule.
 
@@ -53,15 +88,12 @@ class HandCoded2005(DecisionPolicy):
 
   def __init__(self, keepers: int, takers: int, seed=None):
     del seed
-    self.layout = state_variables.Layout(keepers, takers)
+    L = state_variables.Layout(keepers, takers)
+    self._args = (L.k1_t1, _indices(L.mate_open), _indices(L.mate_angle),
+                  F.hand2005_hold_range, F.hand2005_dist_weight, F.hand2005_threshold)
 
   def decide(self, state, forward, cycle):
-    L = self.layout
-    if state[L.k1_t1] > F.hand2005_hold_range:
-      return 0
-    score = F.hand2005_dist_weight * state[L.mate_open] + state[L.mate_angle]
-    best = int(np.argmax(score))
-    return best + 1 if score[best] > F.hand2005_threshold else 0
+    return _hand2005(state, *self._args)
 
 
 class HandCoded2001(DecisionPolicy):
@@ -75,20 +107,15 @@ class HandCoded2001(DecisionPolicy):
 
   def __init__(self, keepers: int, takers: int, seed=None, evaluator=None):
     del seed
-    self.layout = state_variables.Layout(keepers, takers)
+    L = state_variables.Layout(keepers, takers)
     self.evaluator = evaluator or PassEvaluator.load()
+    e = self.evaluator
+    features = np.array([pass_evaluation.feature_indices(f, L) for f in range(keepers - 1)])
+    self._args = (L.k1_t1, _indices(L.mate_open), features, e.mean, e.std, e.weights, e.bias,
+                  F.hand2001_hold_range)
 
   def decide(self, state, forward, cycle):
-    L = self.layout
-    if state[L.k1_t1] > F.hand2001_hold_range:
-      return 0
-    openness = state[L.mate_open]
-    f = int(np.argmax(openness))
-    if openness[f] <= state[L.k1_t1]:
-      return 0
-    if self.evaluator.success_probability(state, f, L) < 0.5:
-      return 0
-    return f + 1
+    return _hand2001(state, *self._args)
 
 
 POLICIES = {"hold": Hold, "random": Random, "hand": HandCoded2001, "hand-2005": HandCoded2005}

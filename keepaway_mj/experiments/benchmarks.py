@@ -1,0 +1,96 @@
+"""The paper's benchmark policies, evaluated: Hold, Random, Hand-coded (2001) and the 2005 rule.
+
+Every policy plays the same seeded starts.  Writes `benchmarks.json`, `histograms.png`
+(the paper's Figure 8), one `.kwy` log per policy and `config.json` to the results folder.
+"""
+
+import math
+import pathlib
+
+import numpy as np
+
+from keepaway_mj import atomic, tasks
+from keepaway_mj.decisions import policies
+from keepaway_mj.decisions.policy_space import Team
+from keepaway_mj.experiments.recorders import Durations, KwyLog
+from keepaway_mj.experiments.runner import Runner
+
+POLICIES = ("hold", "random", "hand", "hand-2005")
+LABELS = {"hold": "Always Hold", "random": "Random", "hand": "Hand-coded (2001)",
+          "hand-2005": "Hand-coded (2005 rule)"}
+# Figure 8 gives no bins; ours are 1 s wide up to 30 s, the same for every panel.
+BINS_S = np.arange(0.0, 31.0, 1.0)
+
+
+def summarize(ends) -> dict:
+  """Mean, 95% interval half-width, median and end reasons of episode durations (s)."""
+  d = np.array([e.duration_s for e in ends])
+  reasons = [e.reason for e in ends]
+  return {"mean_s": float(d.mean()),
+          "ci95_s": float(1.96 * d.std(ddof=1) / math.sqrt(len(d))) if len(d) > 1 else math.nan,
+          "median_s": float(np.median(d)), "episodes": len(d),
+          "taken_fraction": reasons.count("taken") / len(d),
+          "out_fraction": reasons.count("out") / len(d),
+          "durations_s": [round(float(x), 1) for x in d]}
+
+
+def evaluate(policy: str, episodes: int, seed: int, progress=None, recorders=(), **task):
+  """Plays `episodes` episodes of one benchmark policy; returns their `EpisodeEnd`s."""
+  env = tasks.load(seed=seed, **task)
+  t = env.task
+  team = Team(t.keepers, t.takers, t.config["region"],
+              policies.make(policy, t.keepers, t.takers, seed=seed + 1))
+  durations = Durations()
+  Runner(env, team, [durations, *recorders]).run(episodes, progress)
+  return durations.ends
+
+
+def plot_histograms(results: dict, path) -> None:
+  """Figure 8: one histogram of episode lengths per policy, same bins and axes."""
+  import matplotlib
+  matplotlib.use("Agg")
+  import matplotlib.pyplot as plt
+  names = list(results)
+  fig, axes = plt.subplots(len(names), 1, figsize=(6, 1.9 * len(names)), sharex=True, sharey=True)
+  for ax, name in zip(np.atleast_1d(axes), names):
+    r = results[name]
+    durations = np.minimum(r["durations_s"], BINS_S[-1] - 1e-9)   # the last bin holds the tail
+    ax.hist(durations, bins=BINS_S, weights=np.full(len(durations), 1 / len(durations)),
+            color="tab:blue", edgecolor="white")
+    ax.axvline(r["mean_s"], color="black", linestyle="--", linewidth=1)
+    ax.set_title(f"{LABELS.get(name, name)}: mean {r['mean_s']:.2f} ± {r['ci95_s']:.2f} s, "
+                 f"{r['taken_fraction']:.0%} taken", fontsize=9)
+    ax.set_ylabel("fraction")
+  np.atleast_1d(axes)[-1].set_xlabel("episode length (s of simulated time; last bin ≥ 29 s)")
+  fig.tight_layout()
+  atomic.save_figure(fig, path, dpi=150)
+  plt.close(fig)
+
+
+def table(results: dict) -> str:
+  """A plain-text table of the results."""
+  lines = [f"{'policy':24s} {'mean s':>7s} {'±95%':>6s} {'median':>7s} {'taken':>6s} {'out':>5s} "
+           f"{'episodes':>8s}"]
+  for name, r in results.items():
+    lines.append(f"{LABELS.get(name, name):24s} {r['mean_s']:7.2f} {r['ci95_s']:6.2f} "
+                 f"{r['median_s']:7.2f} {r['taken_fraction']:6.0%} {r['out_fraction']:5.0%} "
+                 f"{r['episodes']:8d}")
+  return "\n".join(lines)
+
+
+def run(out, episodes: int, seed: int, policy_names=POLICIES, progress=None, **task) -> dict:
+  """Evaluates each policy and writes the results folder `out`; returns the results."""
+  out = pathlib.Path(out)
+  atomic.write_json(out / "config.json", {"experiment": "benchmarks", "episodes": episodes,
+                                          "seed": seed, "policies": list(policy_names),
+                                          "task": tasks.load(seed=seed, **task).task.config})
+  results = {}
+  for name in policy_names:
+    if progress is not None:
+      progress.set_description(name)
+    log = KwyLog(out / f"{name}.kwy")
+    results[name] = summarize(evaluate(name, episodes, seed, progress, [log], **task))
+    log.close()
+  atomic.write_json(out / "benchmarks.json", results)
+  plot_histograms(results, out / "histograms.png")
+  return results

@@ -133,7 +133,7 @@ class Framework:
   hand2005_threshold: float = 90.0      # metres ×4 plus degrees
   hand2005_dist_weight: float = 4.0
   confidence_decay: float = 0.95        # per cycle since an object was last seen
-  lost_confidence: float = 0.7          # below this an object counts as lost and is looked for
+  lost_confidence: float = 0.85        # below this an object counts as lost and is looked for
   intercept_horizon: int = 60           # cycles of ball path predicted
 
 

@@ -17,11 +17,11 @@ from numba import njit
 
 from keepaway_mj.decisions.state_variables import count as state_variables_count
 from keepaway_mj.decisions.state_variables import state_variables
-from keepaway_mj.skills import DECIDE, GETOPEN, GOTOBALL, HOLD, PASS, constants
+from keepaway_mj.skills import DECIDE, FIND_BALL, GETOPEN, GOTOBALL, HOLD, PASS, constants
 from keepaway_mj.skills.getopen import get_open
 from keepaway_mj.skills.gotoball import intercept
 from keepaway_mj.skills.holdball import hold_ball
-from keepaway_mj.skills.kicking import dash_to_stop, dash_toward, turn_to
+from keepaway_mj.skills.kicking import dash_to_stop, dash_toward, kick_gain, turn_to
 from keepaway_mj.skills.look import look_angle
 from keepaway_mj.skills.passball import pass_ball
 from keepaway_mj.skills.taker import nearest, taker_command
@@ -29,13 +29,18 @@ from keepaway_mj.skills.worldmodel import WorldModel, believe
 
 
 @njit(cache=True)
-def keeper_command(me, pos, vel, heading, keepers, passing_to, c, out):
+def keeper_command(me, pos, vel, ball_conf, heading, keepers, passing_to, c, out):
   """Fills `out` with keeper object `me`'s [dash, kick] from its beliefs; returns its skill.
 
   `passing_to` holds the target object of a pass under way, or −1; it is cleared
-  once the ball is out of the passer's reach.
+  once the ball is out of the passer's reach.  A keeper that has lost the ball (only
+  possible with limited vision) stops and looks for it before anything else.
   """
   i = me - 1
+  if ball_conf < c.lost_confidence:
+    passing_to[i] = -1
+    out[0], out[1] = dash_to_stop(vel[me, 0], vel[me, 1], c)
+    return FIND_BALL
   bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
   r2 = c.kickable_radius ** 2
@@ -76,8 +81,19 @@ def keeper_command(me, pos, vel, heading, keepers, passing_to, c, out):
 
 
 @njit(cache=True)
+def own_kick(i, pos, heading, commands, c, kick_dv):
+  """Remembers the ball velocity agent i's kick this cycle should add, for its world model."""
+  kx, ky = commands[i, 2], commands[i, 3]
+  if kx == 0.0 and ky == 0.0:
+    kick_dv[i, 0], kick_dv[i, 1] = 0.0, 0.0
+    return
+  gain = kick_gain(pos[i + 1, 0], pos[i + 1, 1], heading, pos[0, 0], pos[0, 1], c)
+  kick_dv[i, 0], kick_dv[i, 1] = kx * gain, ky * gain
+
+
+@njit(cache=True)
 def team_cycle(obs_pos, obs_vel, age, self_vel, heading, keepers, passing_to, c,
-               belief_pos, belief_vel, confidence, modes, commands, states, teammates):
+               belief_pos, belief_vel, confidence, kick_dv, modes, commands, states, teammates):
   """Every player's beliefs, command and skill for one cycle, each from its own observation.
 
   For each forward at a decision step it also fills its state variables and its
@@ -89,14 +105,22 @@ def team_cycle(obs_pos, obs_vel, age, self_vel, heading, keepers, passing_to, c,
   for i in range(heading.shape[0]):
     me = i + 1
     pos, vel = belief_pos[i], belief_vel[i]
+    # A player knows its own last kick: if no see has shown the ball since, add it in.
+    if age[i, 0] == 1.0:
+      for k in range(2):
+        vel[0, k] += kick_dv[i, k] * c.ball_decay
+        pos[0, k] += kick_dv[i, k] * c.ball_step
     commands[i, :] = 0.0
     if i < keepers:
-      modes[i] = keeper_command(me, pos, vel, heading[i], keepers, passing_to, c, commands[i])
+      modes[i] = keeper_command(me, pos, vel, confidence[i, 0], heading[i], keepers, passing_to,
+                                c, commands[i])
       if modes[i] == DECIDE:
         states[i], teammates[i] = state_variables(pos, me, keepers)
         deciding += 1
     else:
-      modes[i] = taker_command(me, pos, vel, heading[i], keepers, c, commands[i])
+      modes[i] = taker_command(me, pos, vel, confidence[i, 0], heading[i], keepers, c,
+                               commands[i])
+    own_kick(i, pos, heading[i], commands, c, kick_dv)
     speed = math.sqrt(self_vel[i, 0] ** 2 + self_vel[i, 1] ** 2)
     commands[i, 4] = turn_to(heading[i], look_angle(me, pos, confidence[i], heading[i], c),
                              speed, c)
@@ -104,13 +128,23 @@ def team_cycle(obs_pos, obs_vel, age, self_vel, heading, keepers, passing_to, c,
 
 
 @njit(cache=True)
-def possession_command(me, action, teammates, pos, vel, heading, keepers, passing_to, c, out):
+def possession_command(me, action, teammates, pos, vel, heading, keepers, passing_to, c, commands,
+                       kick_dv):
   """Carries out a decision: Hold (0) or Pass(k) to teammates[k − 1]; returns the skill."""
+  mode = _possession(me, action, teammates, pos, vel, heading, keepers, passing_to, c,
+                     commands[me - 1])
+  own_kick(me - 1, pos, heading, commands, c, kick_dv)
+  return mode
+
+
+@njit(cache=True)
+def _possession(me, action, teammates, pos, vel, heading, keepers, passing_to, c, out):
   bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
   mx, my = pos[me, 0], pos[me, 1]
   if action == 0:
     opp = nearest(pos, mx, my, keepers + 1, pos.shape[0])
-    out[2], out[3] = hold_ball(mx, my, heading, bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1], c)
+    out[2], out[3] = hold_ball(mx, my, vel[me, 0], vel[me, 1], heading, bx, by, bvx, bvy,
+                               pos[opp, 0], pos[opp, 1], c)
     return HOLD
   to = teammates[action - 1]
   passing_to[me - 1] = to
@@ -142,12 +176,14 @@ class Team:
     self.modes = np.zeros(keepers + takers, np.int64)
     self.commands = np.zeros((keepers + takers, 5))
     self.passing_to = np.full(keepers, -1, np.int64)
+    self.kick_dv = np.zeros((keepers + takers, 2))
     self.states = np.zeros((keepers, state_variables_count(keepers, takers)))
     self.teammates = np.zeros((keepers, keepers - 1), np.int64)
 
   def reset(self) -> None:
-    """Forgets any pass under way, for a new episode."""
+    """Forgets any pass under way and any last kick, for a new episode."""
     self.passing_to[:] = -1
+    self.kick_dv[:] = 0.0
 
   def act(self, observation, cycle: int):
     """Returns (commands (players, 5), decisions made this cycle)."""
@@ -156,8 +192,8 @@ class Team:
     deciding = team_cycle(
         observation["position"], observation["velocity"], observation["age"],
         observation["self_velocity"], heading, self.keepers, self.passing_to, self.c,
-        world.position, world.velocity, world.confidence, self.modes, self.commands,
-        self.states, self.teammates)
+        world.position, world.velocity, world.confidence, self.kick_dv, self.modes,
+        self.commands, self.states, self.teammates)
     if not deciding:
       return self.commands, ()
     decisions = []
@@ -171,6 +207,6 @@ class Team:
                          f"{action!r}; it must be 0 (hold) .. {self.keepers - 1} (pass)")
       self.modes[i] = possession_command(i + 1, action, self.teammates[i], world.position[i],
                                          world.velocity[i], heading[i], self.keepers,
-                                         self.passing_to, self.c, self.commands[i])
+                                         self.passing_to, self.c, self.commands, self.kick_dv)
       decisions.append(Decision(i, state, int(action), cycle))
     return self.commands, decisions

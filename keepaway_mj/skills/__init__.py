@@ -5,5 +5,5 @@ and where to look.  All are numba functions over one agent's belief arrays (obje
 indexed ball first, then keepers, then takers), so a whole team costs microseconds.
 """
 
-SKILL_NAMES = ("GetOpen", "GoToBall", "HoldBall", "PassBall", "Decide", "StandOff")
-GETOPEN, GOTOBALL, HOLD, PASS, DECIDE, STAND_OFF = range(len(SKILL_NAMES))
+SKILL_NAMES = ("GetOpen", "GoToBall", "HoldBall", "PassBall", "Decide", "StandOff", "FindBall")
+GETOPEN, GOTOBALL, HOLD, PASS, DECIDE, STAND_OFF, FIND_BALL = range(len(SKILL_NAMES))

@@ -8,20 +8,25 @@ from keepaway_mj import server
 
 
 @njit(cache=True)
+def kick_gain(me_x, me_y, heading, ball_x, ball_y, c):
+  """m/cycle of ball velocity a unit kick gives from here: 2.7 · the kick factor f."""
+  dx, dy = ball_x - me_x, ball_y - me_y
+  distance = math.sqrt(dx * dx + dy * dy)
+  angle = server.wrap_angle(math.atan2(dy, dx) - heading)
+  return c.kick_accel_full * server.kick_effectiveness(
+      distance, angle, c.touch, c.kickable_margin, c.kick_dir_weight, c.kick_dist_weight)
+
+
+@njit(cache=True)
 def kick_to_velocity(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, want_vx, want_vy, c):
   """The kick vector that changes the ball's velocity to (want_vx, want_vy), as near as one kick can.
 
   Returns (kick_x, kick_y, reached): `reached` is False when one kick falls short, in
   which case the kick goes full power along the needed change.
   """
-  dx, dy = ball_x - me_x, ball_y - me_y
-  distance = math.sqrt(dx * dx + dy * dy)
-  angle = server.wrap_angle(math.atan2(dy, dx) - heading)
-  f = server.kick_effectiveness(distance, angle, c.touch, c.kickable_margin, c.kick_dir_weight,
-                                c.kick_dist_weight)
   want_vx, want_vy = server.clip_norm(want_vx, want_vy, c.ball_speed_max)
   ax, ay = want_vx - ball_vx, want_vy - ball_vy
-  gain = c.kick_accel_full * f
+  gain = kick_gain(me_x, me_y, heading, ball_x, ball_y, c)
   need = math.sqrt(ax * ax + ay * ay)
   if need <= gain:
     return ax / gain, ay / gain, True

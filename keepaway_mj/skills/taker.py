@@ -4,7 +4,7 @@ import math
 
 from numba import njit
 
-from keepaway_mj.skills import GOTOBALL, HOLD, STAND_OFF
+from keepaway_mj.skills import FIND_BALL, GOTOBALL, HOLD, STAND_OFF
 from keepaway_mj.skills.gotoball import go_to_ball
 from keepaway_mj.skills.holdball import hold_ball
 from keepaway_mj.skills.kicking import dash_to_stop, dash_toward
@@ -24,12 +24,16 @@ def nearest(pos, x, y, first, last):
 
 
 @njit(cache=True)
-def taker_command(me, pos, vel, heading, keepers, c, out):
+def taker_command(me, pos, vel, ball_conf, heading, keepers, c, out):
   """Fills `out` with taker object `me`'s [dash, kick] from its beliefs; returns its skill.
 
   A taker holds the ball when it is the taker nearest to it among those with it
-  kickable; another taker with the ball kickable stands off 2 m away.
+  kickable; another taker with the ball kickable stands off 2 m away.  A taker that
+  has lost the ball stops and looks for it.
   """
+  if ball_conf < c.lost_confidence:
+    out[0], out[1] = dash_to_stop(vel[me, 0], vel[me, 1], c)
+    return FIND_BALL
   bx, by = pos[0, 0], pos[0, 1]
   mx, my = pos[me, 0], pos[me, 1]
   takers_from = keepers + 1
@@ -52,8 +56,8 @@ def taker_command(me, pos, vel, heading, keepers, c, out):
   if my_d <= r2:
     opponent = nearest(pos, mx, my, 1, takers_from)
     out[0], out[1] = dash_to_stop(vel[me, 0], vel[me, 1], c)
-    out[2], out[3] = hold_ball(mx, my, heading, bx, by, vel[0, 0], vel[0, 1], pos[opponent, 0],
-                               pos[opponent, 1], c)
+    out[2], out[3] = hold_ball(mx, my, vel[me, 0], vel[me, 1], heading, bx, by, vel[0, 0],
+                               vel[0, 1], pos[opponent, 0], pos[opponent, 1], c)
     return HOLD
   out[0], out[1] = go_to_ball(mx, my, vel[me, 0], vel[me, 1], bx, by, vel[0, 0], vel[0, 1], c)
   return GOTOBALL

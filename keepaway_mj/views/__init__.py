@@ -1,0 +1,1 @@
+"""Views and adapters over the runner: rerun recordings of play."""

@@ -1,0 +1,87 @@
+"""The benchmark experiment: ordering, output schema, histograms, .kwy logs and the CLI."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from keepaway_mj.decisions.pass_evaluation import PassEvaluator
+from keepaway_mj.experiments import benchmarks
+
+
+@pytest.fixture(scope="module")
+def results(tmp_path_factory):
+  out = tmp_path_factory.mktemp("bench")
+  return out, benchmarks.run(out, episodes=60, seed=3)
+
+
+def test_hand_coded_beats_hold(results):
+  _, r = results
+  assert r["hand"]["mean_s"] - r["hand"]["ci95_s"] > r["hold"]["mean_s"] + r["hold"]["ci95_s"]
+  assert r["hand-2005"]["mean_s"] > r["hold"]["mean_s"]
+
+
+def test_json_schema(results):
+  out, r = results
+  data = json.loads((out / "benchmarks.json").read_text())
+  assert list(data) == list(benchmarks.POLICIES)
+  for name, entry in data.items():
+    for key in ("mean_s", "ci95_s", "median_s", "episodes", "taken_fraction", "durations_s"):
+      assert key in entry, (name, key)
+    d = np.array(entry["durations_s"])
+    assert entry["episodes"] == len(d) == 60
+    assert entry["mean_s"] == pytest.approx(d.mean(), abs=0.051)
+    assert entry["median_s"] == pytest.approx(np.median(d), abs=0.051)
+    assert 0.0 <= entry["taken_fraction"] <= 1.0
+    assert entry["taken_fraction"] + entry["out_fraction"] == pytest.approx(1.0)
+  assert json.loads((out / "config.json").read_text())["episodes"] == 60
+
+
+def test_histogram_file(results):
+  out, _ = results
+  png = (out / "histograms.png").read_bytes()
+  assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 20000
+
+
+def test_kwy_logs_list_every_episode(results):
+  out, r = results
+  lines = [l for l in (out / "hand.kwy").read_text().splitlines() if not l.startswith("#")]
+  assert len(lines) == 60
+  previous_end = 0
+  for i, line in enumerate(lines):
+    episode, start, end, duration, reason = line.split()
+    assert int(episode) == i and int(start) == previous_end
+    assert float(duration) == pytest.approx((int(end) - int(start)) / 10)
+    assert reason in ("taken", "out")
+    previous_end = int(end)
+
+
+def test_same_seed_same_results(tmp_path):
+  a = benchmarks.summarize(benchmarks.evaluate("random", 5, seed=1))
+  b = benchmarks.summarize(benchmarks.evaluate("random", 5, seed=1))
+  assert a == b
+
+
+def test_shipped_pass_evaluator_loads_and_beats_guessing():
+  e = PassEvaluator.load()
+  assert e.meta["test_accuracy"] > e.meta["test_majority_accuracy"]
+
+
+def test_a_corrupt_pass_evaluator_is_a_clear_error(tmp_path):
+  bad = tmp_path / "bad.json"
+  bad.write_text("{not json")
+  with pytest.raises(ValueError, match="unreadable"):
+    PassEvaluator.load(bad)
+  with pytest.raises(ValueError, match="no pass evaluator"):
+    PassEvaluator.load(tmp_path / "missing.json")
+
+
+def test_cli_rejects_bad_flags(tmp_path):
+  for flags, word in ((["--episodes", "0"], "positive"), (["--keepers", "1"], "keepers"),
+                      (["--vision", "x"], "invalid choice")):
+    run = subprocess.run([sys.executable, "train.py", "benchmarks", "--out", str(tmp_path), *flags],
+                         capture_output=True, text=True)
+    assert run.returncode == 2 and word in run.stderr, run.stderr
+  assert not (tmp_path / "benchmarks.json").exists()

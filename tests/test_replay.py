@@ -1,0 +1,36 @@
+"""The rerun replay, read back headless."""
+
+import rerun.chunk as chunk
+
+from keepaway_mj.experiments import benchmarks, replay
+
+
+def rows_by_entity(path):
+  rows = {}
+  for c in chunk.RrdReader(str(path)).stream():
+    rows[c.entity_path] = rows.get(c.entity_path, 0) + c.num_rows
+  return rows
+
+
+def test_recording_has_the_field_players_ball_and_decisions(tmp_path):
+  path = replay.record("hand", 2, seed=4, path=tmp_path / "r.rrd", vision="limited")
+  cycles = sum(e.cycles for e in benchmarks.evaluate("hand", 2, seed=4, vision="limited"))
+  rows = rows_by_entity(path)
+  for entity in ("/field/ball", "/field/keepers", "/field/takers", "/field/headings",
+                 "/field/view_cones"):
+    assert rows[entity] == cycles, entity
+  assert rows["/field/boundary"] == 1
+  assert rows["/decisions"] > 0
+  assert rows["/episodes"] == 2
+  assert not list(tmp_path.glob(".*partial"))
+
+
+def test_full_vision_has_no_view_cones(tmp_path):
+  path = replay.record("hold", 1, seed=4, path=tmp_path / "r.rrd")
+  assert "/field/view_cones" not in rows_by_entity(path)
+
+
+def test_replay_needs_an_rrd_path(tmp_path):
+  import pytest
+  with pytest.raises(ValueError, match=".rrd"):
+    replay.record("hand", 1, seed=0, path=tmp_path / "r.txt")

@@ -1,0 +1,80 @@
+"""What both learners share: per-forward tile-coded action values, action choice, saving.
+
+Each forward has its own weights: one linear approximator per action (hold, pass to
+the nearest teammate, pass to the next ...), all over the same tiles.  Values start
+at 0.  Learning rate convention: α is per update and shared across the active tiles,
+so each of the n active tiles of the updated action moves by α·δ/n and the action's
+value moves by exactly α·δ (less any hash collisions within the state's tiles).
+"""
+
+import json
+
+import numpy as np
+
+from keepaway_mj.decisions.policies import DecisionPolicy
+from keepaway_mj.tilecoding import update, values
+
+
+class TileLearner(DecisionPolicy):
+  """Per-forward action values over a `TileCoder`, chosen ε-greedily with random tie-breaks."""
+
+  kind = "base"
+
+  def __init__(self, keepers: int, coder, alpha: float, gamma: float, epsilon: float,
+               seed=None, learn: bool = True):
+    for name, value, lo, hi in (("alpha", alpha, 0.0, 1.0), ("gamma", gamma, 0.0, 1.0),
+                                ("epsilon", epsilon, 0.0, 1.0)):
+      if not (isinstance(value, (int, float)) and lo <= value <= hi) or (
+          name == "alpha" and value == 0):
+        raise ValueError(f"{name} must be in {'(' if name == 'alpha' else '['}{lo:g}, {hi:g}], "
+                         f"got {value!r}")
+    self.keepers, self.coder = keepers, coder
+    self.alpha, self.gamma, self.epsilon, self.learn = float(alpha), float(gamma), float(epsilon), learn
+    self.weights = np.zeros((keepers, keepers, coder.memory))     # (forward, action, tile)
+    self.random = np.random.default_rng(seed)
+    self.step_size = self.alpha / coder.n_tiles
+    self.action_counts = np.zeros(keepers, np.int64)               # decisions per action
+    self.pending = np.zeros(keepers, bool)                         # an update is owed
+    self.last_action = np.zeros(keepers, np.int64)
+    self.last_cycle = np.zeros(keepers, np.int64)
+    self.last_tiles = np.zeros((keepers, coder.n_tiles), np.int64)
+
+  def q(self, forward: int, tiles) -> np.ndarray:
+    """Every action's value for `forward` at a state's tiles."""
+    return values(self.weights[forward], tiles)
+
+  def choose(self, q: np.ndarray) -> int:
+    """ε-greedy over q; ties (all of them, at first) broken at random."""
+    if self.learn and self.epsilon > 0 and self.random.random() < self.epsilon:
+      return int(self.random.integers(len(q)))
+    best = np.flatnonzero(q == q.max())
+    return int(best[0] if len(best) == 1 else self.random.choice(best))
+
+  def remember(self, forward: int, action: int, tiles, cycle: int) -> None:
+    """Records the decision an update will later be owed for."""
+    self.pending[forward] = True
+    self.last_action[forward] = action
+    self.last_tiles[forward] = tiles
+    self.last_cycle[forward] = cycle
+    self.action_counts[action] += 1
+
+  def adjust(self, forward: int, td_error: float) -> None:
+    """Moves the value of the forward's last (action, state) by α·td_error."""
+    update(self.weights[forward, self.last_action[forward]], self.last_tiles[forward],
+           self.step_size * td_error)
+
+  def state(self) -> dict:
+    """Arrays to checkpoint (the learner is between episodes, so nothing is pending)."""
+    return {"weights": self.weights, "action_counts": self.action_counts,
+            "learner_random": np.array(json.dumps(self.random.bit_generator.state))}
+
+  def load_state(self, saved) -> None:
+    """Restores what `state` returned, after checking its shapes."""
+    w = saved["weights"]
+    if w.shape != self.weights.shape or not np.all(np.isfinite(w)):
+      raise ValueError(f"checkpoint weights have shape {w.shape}, expected {self.weights.shape} "
+                       "(or are not finite)")
+    self.weights[...] = w
+    self.action_counts[...] = saved["action_counts"]
+    self.random.bit_generator.state = json.loads(str(saved["learner_random"]))
+    self.pending[:] = False

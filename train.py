@@ -1,6 +1,10 @@
 """keepaway-mj command line.  Argument parsing only: the work is in keepaway_mj.experiments.
 
-  python train.py                         # the main job (for now: the demo)
+  python train.py                         # the main job: Figure 7 (five learning runs)
+  python train.py figure7 --hours 15
+  python train.py learn --hours 15 --alpha 0.125 --out results/learn
+  python train.py learn --resume results/learn
+  python train.py evaluate --checkpoint results/learn --episodes 500 --out results/eval
   python train.py demo --episodes 5
   python train.py benchmarks --episodes 500 --out results/benchmarks
   python train.py replay --policy hand --episodes 3 --rerun replay.rrd
@@ -26,6 +30,13 @@ def non_negative_int(text: str) -> int:
   return value
 
 
+def positive_float(text: str) -> float:
+  value = float(text)
+  if not 0 < value < float("inf"):
+    raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
+  return value
+
+
 def add_task_flags(p: argparse.ArgumentParser) -> None:
   p.add_argument("--seed", type=non_negative_int, default=0)
   p.add_argument("--vision", choices=["full", "limited"], default="full")
@@ -46,6 +57,27 @@ def parser() -> argparse.ArgumentParser:
   b.add_argument("--episodes", type=positive_int, default=500, help="per policy")
   b.add_argument("--out", default="results/benchmarks")
   add_task_flags(b)
+  f = sub.add_parser("figure7", help="the main job: five learning runs and the benchmarks")
+  f.add_argument("--hours", type=positive_float, default=15.0, help="simulated hours per run")
+  f.add_argument("--seed", type=non_negative_int, default=0)
+  f.add_argument("--out", default="results/figure7")
+  f.add_argument("--processes", type=positive_int, default=5)
+  l = sub.add_parser("learn", help="one learning run")
+  l.add_argument("--hours", type=positive_float, default=15.0, help="simulated hours of play")
+  l.add_argument("--alpha", type=float, default=0.125)
+  l.add_argument("--gamma", type=float, default=None, help="default 0.99 (q) or 1 (sarsa)")
+  l.add_argument("--epsilon", type=float, default=None, help="default 0 (q) or 0.01 (sarsa)")
+  l.add_argument("--lam", type=float, default=0.0, help="Sarsa's lambda")
+  l.add_argument("--learner", choices=["q", "sarsa"], default="q")
+  l.add_argument("--tilings", choices=["2001", "2005"], default="2001")
+  l.add_argument("--out", default="results/learn")
+  l.add_argument("--resume", metavar="DIR", help="continue the interrupted run in DIR")
+  add_task_flags(l)
+  e = sub.add_parser("evaluate", help="greedy play of a saved policy")
+  e.add_argument("--checkpoint", required=True, metavar="DIR", help="a learn run's folder")
+  e.add_argument("--episodes", type=positive_int, default=500)
+  e.add_argument("--seed", type=non_negative_int, default=0)
+  e.add_argument("--out", default="results/evaluate")
   r = sub.add_parser("replay", help="record episodes of a policy for the rerun viewer")
   r.add_argument("--policy", choices=POLICIES, default="hand")
   r.add_argument("--episodes", type=positive_int, default=3)
@@ -59,11 +91,19 @@ def task_overrides(args) -> dict:
   return dict(vision=args.vision, keepers=args.keepers, takers=args.takers, region=args.region)
 
 
+def make_check(config) -> None:
+  """Builds the run's task and learner once, so a bad value fails before any output is written."""
+  from keepaway_mj import tasks
+  from keepaway_mj.experiments import learning
+  tasks.load(seed=config.seed, **config.task())
+  learning.make_learner(config)
+
+
 def main(argv=None) -> int:
   p = parser()
   args = p.parse_args(argv)
   if args.command is None:
-    args = p.parse_args(["demo"])
+    args = p.parse_args(["figure7"])
   try:
     if args.command == "demo":
       from keepaway_mj.experiments import demo
@@ -76,6 +116,45 @@ def main(argv=None) -> int:
                                  **task_overrides(args))
       print(benchmarks.table(results))
       print(f"wrote {args.out}/benchmarks.json and {args.out}/histograms.png")
+    elif args.command == "figure7":
+      from tqdm import tqdm
+      from keepaway_mj.experiments import figure7
+      total = args.hours * len(figure7.RUNS)
+      with tqdm(total=total, unit="sim h", desc="learning (5 runs)",
+                bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim h [{elapsed}<{remaining}]") as bar:
+        result = figure7.run(args.out, args.hours, args.seed, args.processes, progress=bar)
+      print(figure7.table(result))
+      print(f"wrote {args.out}/learning_curve.png and {args.out}/summary.json")
+    elif args.command == "learn":
+      from tqdm import tqdm
+      from keepaway_mj.experiments import learning
+      if args.resume:
+        config, out = None, args.resume
+        hours = learning.config_from_checkpoint(
+            learning.load_checkpoint(f"{out}/checkpoint.npz")).hours
+      else:
+        sarsa = args.learner == "sarsa"
+        config = learning.LearnConfig(
+            hours=args.hours, learner=args.learner, alpha=args.alpha,
+            gamma=args.gamma if args.gamma is not None else (1.0 if sarsa else 0.99),
+            epsilon=args.epsilon if args.epsilon is not None else (0.01 if sarsa else 0.0),
+            lam=args.lam, tilings=args.tilings, seed=args.seed, **task_overrides(args))
+        config.check()
+        make_check(config)
+        out, hours = args.out, args.hours
+      with tqdm(total=hours, unit="sim h",
+                bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} sim h [{elapsed}<{remaining}]") as bar:
+        result = learning.run(config, out, resume=bool(args.resume), progress=bar)
+      print(f"{result['episodes']} episodes, {result['sim_hours']:.2f} simulated h in "
+            f"{result['wall_s']:.0f} s ({result['real_time_factor']}x real time); mean of the last "
+            f"{min(result['episodes'], result['config']['window'])}: {result['final_mean_s']:.2f} s")
+    elif args.command == "evaluate":
+      from tqdm import tqdm
+      from keepaway_mj.experiments import learning
+      with tqdm(total=args.episodes, unit="episode") as bar:
+        result = learning.evaluate(args.checkpoint, args.episodes, args.seed, args.out, bar)
+      print(f"greedy: {result['mean_s']:.2f} ± {result['ci95_s']:.2f} s over {result['episodes']} "
+            f"episodes ({result['hold_fraction']:.0%} hold); wrote {args.out}/summary.json")
     elif args.command == "replay":
       from keepaway_mj.experiments import replay
       path = replay.record(args.policy, args.episodes, args.seed, args.rerun, spawn=args.spawn,

@@ -1,0 +1,256 @@
+"""Policy learning (Section 6): one learning run, its checkpoints, and greedy evaluation.
+
+A run is a pure function of its configuration, seed included.  It writes into one
+folder: `config.json`, `curve.csv` (one row per episode), `checkpoint.npz` (weights,
+learner and RNG state, no pickle), `summary.json` and `learning_curve.png`.  The
+checkpoint and the curve are rewritten together, atomically, every few minutes and at
+the end, always between episodes, so `resume` continues exactly where the checkpoint
+left off and the finished curve is identical to an uninterrupted run's.
+"""
+
+import csv
+import dataclasses
+import io
+import json
+import math
+import pathlib
+import time
+
+import numpy as np
+
+from keepaway_mj import atomic, params, tasks
+from keepaway_mj.decisions.policy_space import Team
+from keepaway_mj.experiments.benchmarks import summarize
+from keepaway_mj.experiments.recorders import Durations
+from keepaway_mj.experiments.runner import Recorder, Runner
+from keepaway_mj.learning import tilings as tiling_presets
+from keepaway_mj.learning.q_learning import QLearner
+from keepaway_mj.learning.sarsa import SarsaLearner
+
+CHECKPOINT_VERSION = 1
+CURVE_FIELDS = ("episode", "sim_hours", "duration_s", "end_reason")
+CYCLES_PER_HOUR = round(3600 / params.TIMING.cycle_s)
+
+
+@dataclasses.dataclass(frozen=True)
+class LearnConfig:
+  """Every hyperparameter of a learning run."""
+
+  hours: float = 15.0             # simulated hours of play
+  learner: str = "q"              # "q" (the paper's) or "sarsa" (the 2005 framework's)
+  alpha: float = 0.125            # per update, shared across the active tiles
+  gamma: float = 0.99             # per cycle (Sarsa: the framework uses 1)
+  epsilon: float = 0.0            # forced random actions
+  lam: float = 0.0                # Sarsa's λ
+  tilings: str = "2001"
+  memory: int = tiling_presets.DEFAULT_MEMORY
+  vision: str = "full"
+  keepers: int = 3
+  takers: int = 2
+  region: float = 20.0
+  seed: int = 0
+  checkpoint_minutes: float = 2.0
+  window: int = 1000              # episodes in the final mean and the plotted average
+
+  def check(self) -> None:
+    """Raises ValueError naming the first bad value (the task checks its own)."""
+    if not (isinstance(self.hours, (int, float)) and 0 < self.hours < math.inf):
+      raise ValueError(f"hours must be a positive number, got {self.hours!r}")
+    if self.learner not in ("q", "sarsa"):
+      raise ValueError(f"learner must be 'q' or 'sarsa', got {self.learner!r}")
+    if self.tilings not in tiling_presets.PRESETS:
+      raise ValueError(f"tilings must be one of {tiling_presets.PRESETS}, got {self.tilings!r}")
+    if not self.checkpoint_minutes > 0:
+      raise ValueError(f"checkpoint_minutes must be positive, got {self.checkpoint_minutes!r}")
+    if not (isinstance(self.window, int) and self.window >= 1):
+      raise ValueError(f"window must be a positive integer, got {self.window!r}")
+
+  def task(self) -> dict:
+    return dict(keepers=self.keepers, takers=self.takers, region=self.region, vision=self.vision)
+
+
+def make_learner(config: LearnConfig, learn: bool = True):
+  """The configured learner, over the configured tile coder."""
+  coder = tiling_presets.preset(config.tilings, config.keepers, config.takers, config.memory)
+  common = dict(alpha=config.alpha, gamma=config.gamma, epsilon=config.epsilon if learn else 0.0,
+                seed=config.seed + 1, learn=learn)
+  if config.learner == "q":
+    return QLearner(config.keepers, coder, **common)
+  return SarsaLearner(config.keepers, coder, lam=config.lam, **common)
+
+
+class Curve(Recorder):
+  """One row per episode: episode, simulated hours at its end, duration, end reason."""
+
+  def __init__(self, rows=None):
+    self.rows = list(rows or [])
+
+  def on_episode_end(self, runner, end):
+    self.rows.append((end.episode, round(end.end_cycle / CYCLES_PER_HOUR, 6),
+                      round(end.duration_s, 1), end.reason))
+
+  def csv(self) -> str:
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(CURVE_FIELDS)
+    writer.writerows(self.rows)
+    return out.getvalue()
+
+
+def read_curve(path) -> list:
+  with open(path, newline="") as f:
+    rows = list(csv.reader(f))
+  if not rows or tuple(rows[0]) != CURVE_FIELDS:
+    raise ValueError(f"{path} is not a learning curve (header {rows[:1]})")
+  return [(int(e), float(h), float(d), r) for e, h, d, r in rows[1:]]
+
+
+def save_checkpoint(path, config, learner, env, runner, wall_s) -> None:
+  arrays = dict(learner.state())
+  arrays.update(version=np.array(CHECKPOINT_VERSION), config=np.array(json.dumps(
+      dataclasses.asdict(config))), learner_kind=np.array(learner.kind),
+      task_random=np.array(json.dumps(env.task.random.bit_generator.state)),
+      episodes=np.array(runner.episode), cycles=np.array(runner.total_cycles),
+      wall_s=np.array(wall_s))
+  with atomic.replacing(path, "wb") as f:
+    np.savez_compressed(f, **arrays)
+
+
+def load_checkpoint(path) -> dict:
+  """The checkpoint's arrays, or ValueError saying why it cannot be used."""
+  path = pathlib.Path(path)
+  try:
+    with np.load(path, allow_pickle=False) as data:
+      saved = {k: data[k] for k in data.files}
+  except FileNotFoundError:
+    raise ValueError(f"no checkpoint at {path}") from None
+  except Exception as e:    # zipfile, zlib and numpy raise many kinds for a damaged file
+    raise ValueError(f"checkpoint {path} is corrupt or truncated: {e}") from None
+  missing = {"version", "config", "weights", "learner_kind", "task_random", "episodes",
+             "cycles"} - set(saved)
+  if missing:
+    raise ValueError(f"checkpoint {path} lacks {sorted(missing)}")
+  if int(saved["version"]) != CHECKPOINT_VERSION:
+    raise ValueError(f"checkpoint {path} has version {int(saved['version'])}, "
+                     f"this keepaway-mj reads {CHECKPOINT_VERSION}")
+  return saved
+
+
+def config_from_checkpoint(saved) -> LearnConfig:
+  return LearnConfig(**json.loads(str(saved["config"])))
+
+
+def plot_curve(curve_rows, path, window: int, title: str) -> None:
+  import matplotlib
+  matplotlib.use("Agg")
+  import matplotlib.pyplot as plt
+  fig, ax = plt.subplots(figsize=(6.5, 4))
+  plot_average(ax, curve_rows, window, None)
+  ax.set_title(title, fontsize=9)
+  fig.tight_layout()
+  atomic.save_figure(fig, path, dpi=150)
+  plt.close(fig)
+
+
+def plot_average(ax, curve_rows, window: int, label) -> None:
+  """Mean episode length over the last `window` episodes, against simulated hours."""
+  hours = np.array([r[1] for r in curve_rows])
+  durations = np.array([r[2] for r in curve_rows])
+  w = max(1, min(window, len(durations) // 5 or 1))
+  mean = np.convolve(durations, np.ones(w) / w, mode="valid")
+  ax.plot(hours[w - 1:], mean, label=label, linewidth=1.2)
+  ax.set_xlabel("training time (simulated hours)")
+  ax.set_ylabel(f"episode length (s), mean of {w} episodes")
+
+
+def summary(config, curve_rows, learner, wall_s, cycles_per_s) -> dict:
+  durations = np.array([r[2] for r in curve_rows])
+  counts = learner.action_counts
+  return {"sim_hours": curve_rows[-1][1] if curve_rows else 0.0, "wall_s": round(wall_s, 2),
+          "episodes": len(curve_rows), "final_mean_s": float(durations[-config.window:].mean()),
+          "first_500_mean_s": float(durations[:500].mean()),
+          "cycles_per_s": round(cycles_per_s), "real_time_factor": round(cycles_per_s / 10),
+          "hold_fraction": float(counts[0] / max(counts.sum(), 1)),
+          "decisions": int(counts.sum()), "config": dataclasses.asdict(config)}
+
+
+def run(config: LearnConfig, out, resume: bool = False, progress=None, interrupt_after=None,
+        checkpoint_every_episodes=None) -> dict:
+  """Runs (or resumes) one learning run into folder `out`; returns its summary.
+
+  `interrupt_after` (tests) raises KeyboardInterrupt after that many episodes in this
+  call; `checkpoint_every_episodes` (tests) checkpoints on an episode count too.
+  """
+  out = pathlib.Path(out)
+  if resume:
+    saved = load_checkpoint(out / "checkpoint.npz")
+    config = config_from_checkpoint(saved)
+  config.check()
+  env = tasks.load(seed=config.seed, **config.task())
+  learner = make_learner(config)
+  runner = Runner(env, Team(config.keepers, config.takers, config.region, learner))
+  curve, wall_before = Curve(), 0.0
+  if resume:
+    learner.load_state(saved)
+    env.task.random.bit_generator.state = json.loads(str(saved["task_random"]))
+    runner.episode, runner.total_cycles = int(saved["episodes"]), int(saved["cycles"])
+    curve = Curve(read_curve(out / "curve.csv")[:runner.episode])
+    if len(curve.rows) != runner.episode:
+      raise ValueError(f"{out}/curve.csv has {len(curve.rows)} episodes, the checkpoint "
+                       f"{runner.episode}")
+    wall_before = float(saved["wall_s"])
+  else:
+    atomic.write_json(out / "config.json", dataclasses.asdict(config))
+  runner.recorders.append(curve)
+  target = round(config.hours * CYCLES_PER_HOUR)
+  start = time.perf_counter()
+  last_save, cycles_at_start, episodes_here = start, runner.total_cycles, 0
+
+  def checkpoint():
+    wall = wall_before + time.perf_counter() - start
+    save_checkpoint(out / "checkpoint.npz", config, learner, env, runner, wall)
+    atomic.write_text(out / "curve.csv", curve.csv())
+
+  if progress is not None:
+    progress.update(runner.total_cycles / CYCLES_PER_HOUR)
+  while runner.total_cycles < target:
+    end = runner.run_episode()
+    episodes_here += 1
+    if progress is not None:
+      progress.update(end.cycles / CYCLES_PER_HOUR)
+    now = time.perf_counter()
+    if (now - last_save >= 60 * config.checkpoint_minutes or
+        (checkpoint_every_episodes and runner.episode % checkpoint_every_episodes == 0)):
+      checkpoint()
+      last_save = now
+    if interrupt_after is not None and episodes_here >= interrupt_after:
+      raise KeyboardInterrupt(f"interrupted after {episodes_here} episodes (test)")
+  checkpoint()
+  wall = wall_before + time.perf_counter() - start
+  rate = (runner.total_cycles - cycles_at_start) / max(time.perf_counter() - start, 1e-9)
+  result = summary(config, curve.rows, learner, wall, rate)
+  atomic.write_json(out / "summary.json", result)
+  plot_curve(curve.rows, out / "learning_curve.png", config.window,
+             f"{config.learner}-learning, α={config.alpha:g}, ε={config.epsilon:g}, "
+             f"γ={config.gamma:g}, tilings {config.tilings}, {config.vision} vision")
+  return result
+
+
+def evaluate(checkpoint_dir, episodes: int, seed: int, out=None, progress=None) -> dict:
+  """Greedy play (no exploration, no learning) of a saved policy; writes out/summary.json."""
+  saved = load_checkpoint(pathlib.Path(checkpoint_dir) / "checkpoint.npz")
+  config = config_from_checkpoint(saved)
+  learner = make_learner(config, learn=False)
+  learner.load_state(saved)
+  learner.action_counts[:] = 0
+  env = tasks.load(seed=seed, **config.task())
+  durations = Durations()
+  Runner(env, Team(config.keepers, config.takers, config.region, learner),
+         [durations]).run(episodes, progress)
+  result = summarize(durations.ends)
+  result.update(hold_fraction=float(learner.action_counts[0] / max(learner.action_counts.sum(), 1)),
+                checkpoint=str(checkpoint_dir), seed=seed, trained_hours=int(saved["cycles"]) /
+                CYCLES_PER_HOUR)
+  if out is not None:
+    atomic.write_json(pathlib.Path(out) / "summary.json", result)
+  return result

@@ -69,7 +69,7 @@ def plot(results: dict, bench: dict, path, window: int) -> None:
     ax.axhline(b["mean_s"], color="grey", linestyle=styles.get(name, "-"), linewidth=1,
                label=f"{benchmarks.LABELS[name]} ({b['mean_s']:.1f} s)")
   ax.set_title("Learning curves (Figure 7): Q-learning, full vision, 3v2 on 20 m", fontsize=10)
-  ax.legend(fontsize=7, loc="upper left")
+  ax.legend(fontsize=7, loc="lower right", ncol=2)
   ax.set_ylim(bottom=0)
   fig.tight_layout()
   atomic.save_figure(fig, path, dpi=150)

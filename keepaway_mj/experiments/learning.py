@@ -200,6 +200,8 @@ def run(config: LearnConfig, out, resume: bool = False, progress=None, interrupt
                        f"{runner.episode}")
     wall_before = float(saved["wall_s"])
   else:
+    if (out / "checkpoint.npz").exists():
+      raise ValueError(f"{out} already holds a learning run; resume it or choose another folder")
     atomic.write_json(out / "config.json", dataclasses.asdict(config))
   runner.recorders.append(curve)
   target = round(config.hours * CYCLES_PER_HOUR)

@@ -1,0 +1,193 @@
+"""The Q-learner's updates by hand, Sarsa's, a short run that improves, checkpoints and resume."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from keepaway_mj.experiments import learning
+from keepaway_mj.learning import tilings
+from keepaway_mj.learning.q_learning import QLearner
+from keepaway_mj.learning.sarsa import SarsaLearner
+from keepaway_mj.tilecoding import Group, TileCoder
+
+GAMMA, ALPHA = 0.9, 0.5
+
+
+def small_coder():
+  return TileCoder([Group((0,), (1.0,), 2), Group((1,), (1.0,), 2)], 2, memory=4099)
+
+
+def q_by_hand(learner, forward, state):
+  """Σ of the forward's weights over the state's tiles, for every action."""
+  tiles = learner.coder.tiles(state)
+  return np.array([learner.weights[forward, a, tiles].sum() for a in range(learner.keepers)])
+
+
+def test_q_learning_updates_match_the_formula_by_hand():
+  learner = QLearner(3, small_coder(), alpha=ALPHA, gamma=GAMMA, seed=0)
+  learner.weights[...] = np.random.default_rng(0).normal(0, 0.1, learner.weights.shape)
+  learner.trace = True
+  n = learner.coder.n_tiles
+  s = {k: np.array(v) for k, v in {"s0": [0.2, 5.3], "s1": [1.4, 2.2], "s2": [3.3, 0.7],
+                                   "s3": [6.1, 4.4]}.items()}
+  expected = []
+
+  def decide(forward, state, cycle):
+    q = q_by_hand(learner, forward, state)
+    action = learner.decide(state, forward, cycle)
+    assert action == int(np.argmax(q))
+    return action, q
+
+  # 1. Forward 0 decides at cycle 10 (nothing owed yet).
+  a0, q0 = decide(0, s["s0"], 10)
+  # 2. Forward 0 decides again at cycle 11: UpdateRL(0), counter 1.
+  before = learner.weights.copy()
+  q_s1 = q_by_hand(learner, 0, s["s1"])
+  delta = 0 * GAMMA ** 0 + GAMMA ** 1 * q_s1.max() - q0[a0]
+  a1, _ = decide(0, s["s1"], 11)
+  expected.append((0, delta))
+  tiles = learner.coder.tiles(s["s0"])
+  change = learner.weights - before
+  assert np.allclose(change[0, a0, tiles], ALPHA * delta / n)
+  assert np.count_nonzero(change) == len(set(tiles))
+  # 3. Forward 0 decides at cycle 12 (say it passes): owed update with counter 1 again.
+  q1 = q_by_hand(learner, 0, s["s1"])
+  q_s2 = q_by_hand(learner, 0, s["s2"])
+  expected.append((0, GAMMA * q_s2.max() - q1[a1]))
+  a2, q2 = decide(0, s["s2"], 12)
+  # 4. The ball reaches forward 1 at cycle 20: forward 0's update uses forward 1's state, counter 8.
+  q_other = q_by_hand(learner, 0, s["s3"])
+  expected.append((0, GAMMA ** 8 * q_other.max() - q2[a2]))
+  a3, q3 = decide(1, s["s3"], 20)
+  assert not learner.pending[0] and learner.pending[1]
+  # 5. The episode ends at cycle 25: forward 1 gets −γ^(counter−1), no bootstrap.
+  expected.append((1, -1.0 * GAMMA ** 4 - q3[a3]))
+  learner.end_episode(25)
+  assert not learner.pending.any()
+  assert [f for f, _ in learner.td_errors] == [f for f, _ in expected]
+  np.testing.assert_allclose([d for _, d in learner.td_errors], [d for _, d in expected],
+                             rtol=1e-12)
+
+
+def test_sarsa_rewards_the_cycles_elapsed():
+  learner = SarsaLearner(3, small_coder(), alpha=ALPHA, gamma=1.0, epsilon=0.0, seed=0)
+  learner.weights[...] = np.random.default_rng(1).normal(0, 0.1, learner.weights.shape)
+  a = learner.decide(np.array([0.5, 0.5]), 0, 0)
+  q_old = q_by_hand(learner, 0, [0.5, 0.5])[a]
+  tiles = learner.coder.tiles([0.5, 0.5])
+  before = learner.weights.copy()
+  q_next = q_by_hand(learner, 0, [2.5, 1.5])
+  b = learner.decide(np.array([2.5, 1.5]), 0, 7)
+  delta = 7 + q_next[b] - q_old
+  np.testing.assert_allclose((learner.weights - before)[0, a, tiles],
+                             ALPHA * delta / learner.coder.n_tiles)
+  before = learner.weights.copy()
+  q_last = q_by_hand(learner, 0, [2.5, 1.5])[b]
+  learner.end_episode(10)
+  np.testing.assert_allclose((learner.weights - before)[0, b, learner.coder.tiles([2.5, 1.5])],
+                             ALPHA * (3 - q_last) / learner.coder.n_tiles)
+
+
+def test_bad_learner_parameters_are_rejected():
+  for kwargs, word in (({"alpha": 0}, "alpha"), ({"gamma": 1.5}, "gamma"), ({"epsilon": -1}, "epsilon")):
+    with pytest.raises(ValueError, match=word):
+      QLearner(3, small_coder(), **kwargs)
+
+
+def test_a_seeded_short_run_improves_on_its_first_episodes(tmp_path):
+  config = learning.LearnConfig(hours=2.5, alpha=0.25, seed=0, window=400)
+  result = learning.run(config, tmp_path)
+  rows = learning.read_curve(tmp_path / "curve.csv")
+  durations = np.array([r[2] for r in rows])
+  assert result["episodes"] == len(rows) > 1000
+  assert durations[-400:].mean() > durations[:400].mean() + 0.5
+
+
+@pytest.fixture(scope="module")
+def small_run(tmp_path_factory):
+  out = tmp_path_factory.mktemp("run")
+  config = learning.LearnConfig(hours=0.08, seed=3)
+  return out, config, learning.run(config, out)
+
+
+def test_a_run_writes_all_its_outputs(small_run):
+  out, config, result = small_run
+  for name in ("config.json", "curve.csv", "checkpoint.npz", "summary.json", "learning_curve.png"):
+    assert (out / name).exists(), name
+  summary = json.loads((out / "summary.json").read_text())
+  for key in ("sim_hours", "wall_s", "episodes", "final_mean_s"):
+    assert key in summary
+  assert summary["sim_hours"] == pytest.approx(0.08, abs=0.01)
+  rows = learning.read_curve(out / "curve.csv")
+  assert len(rows) == summary["episodes"]
+  assert [r[0] for r in rows] == list(range(len(rows)))
+
+
+def test_checkpoint_round_trip_reproduces_the_weights(small_run, tmp_path):
+  out, config, _ = small_run
+  saved = learning.load_checkpoint(out / "checkpoint.npz")
+  learner = learning.make_learner(config)
+  learner.load_state(saved)
+  np.testing.assert_array_equal(learner.weights, saved["weights"])
+  assert np.abs(learner.weights).sum() > 0
+  with np.load(out / "checkpoint.npz", allow_pickle=False) as data:   # no pickle inside
+    assert "weights" in data.files
+
+
+@pytest.mark.parametrize("damage", ["truncate", "garbage", "missing"])
+def test_a_corrupt_checkpoint_is_a_clear_error(small_run, tmp_path, damage):
+  out, _, _ = small_run
+  bad = tmp_path / "checkpoint.npz"
+  data = (out / "checkpoint.npz").read_bytes()
+  if damage == "truncate":
+    bad.write_bytes(data[: len(data) // 2])
+  elif damage == "garbage":
+    bad.write_bytes(b"not a checkpoint at all")
+  with pytest.raises(ValueError, match="corrupt|truncated|no checkpoint"):
+    learning.load_checkpoint(bad)
+  with pytest.raises(ValueError):
+    learning.evaluate(tmp_path, 1, 0)
+
+
+def test_resuming_gives_the_identical_curve(tmp_path):
+  config = learning.LearnConfig(hours=0.1, seed=5)
+  learning.run(config, tmp_path / "b")
+  with pytest.raises(KeyboardInterrupt):
+    learning.run(config, tmp_path / "a", interrupt_after=37, checkpoint_every_episodes=10)
+  interrupted = learning.read_curve(tmp_path / "a" / "curve.csv")
+  assert len(interrupted) == 30                     # the last checkpoint before the interrupt
+  learning.run(None, tmp_path / "a", resume=True)
+  assert (tmp_path / "a" / "curve.csv").read_text() == (tmp_path / "b" / "curve.csv").read_text()
+  a = learning.load_checkpoint(tmp_path / "a" / "checkpoint.npz")
+  b = learning.load_checkpoint(tmp_path / "b" / "checkpoint.npz")
+  np.testing.assert_array_equal(a["weights"], b["weights"])
+
+
+def test_a_finished_run_is_not_overwritten(small_run):
+  out, config, _ = small_run
+  with pytest.raises(ValueError, match="already holds"):
+    learning.run(config, out)
+
+
+def test_greedy_evaluation(small_run, tmp_path):
+  out, _, _ = small_run
+  result = learning.evaluate(out, 20, seed=1, out=tmp_path)
+  summary = json.loads((tmp_path / "summary.json").read_text())
+  assert summary["episodes"] == 20 and len(summary["durations_s"]) == 20
+  assert {"mean_s", "ci95_s", "durations_s"} <= set(summary)
+  assert result == summary
+  again = learning.evaluate(out, 20, seed=1)
+  assert again["durations_s"] == summary["durations_s"]
+
+
+@pytest.mark.parametrize("flags,word", [(["learn", "--hours", "0"], "positive"),
+                                        (["learn", "--hours", "1", "--alpha", "3"], "alpha"),
+                                        (["evaluate", "--checkpoint", "/nonexistent"], "checkpoint")])
+def test_cli_errors(tmp_path, flags, word):
+  run = subprocess.run([sys.executable, "train.py", *flags, "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True)
+  assert run.returncode == 2 and word in run.stderr, run.stderr
+  assert not (tmp_path / "o").exists()

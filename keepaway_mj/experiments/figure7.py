@@ -6,7 +6,6 @@ Hold, Random, Hand-coded) are estimated separately in the same setting, and each
 final policy is evaluated greedily.  Everything goes into one results folder.
 """
 
-import dataclasses
 import multiprocessing
 import pathlib
 
@@ -16,6 +15,7 @@ from keepaway_mj.experiments import benchmarks, learning
 RUNS = ({"alpha": 1 / 32}, {"alpha": 1 / 16}, {"alpha": 1 / 8}, {"alpha": 1 / 4},
         {"alpha": 1 / 8, "epsilon": 0.01})
 BENCHMARKS = ("hold", "random", "hand")
+GREEDY_EPISODES = 300       # greedy evaluation of each run's final policy
 
 
 def run_name(settings: dict) -> str:
@@ -28,13 +28,9 @@ def _learn(job):
   progress = _QueueProgress(queue)
   result = learning.run(config, out, resume=(pathlib.Path(out) / "checkpoint.npz").exists(),
                         progress=progress)
-  result["greedy"] = learning.evaluate(out, job_eval_episodes(config), seed=config.seed + 7,
+  result["greedy"] = learning.evaluate(out, GREEDY_EPISODES, seed=config.seed + 7,
                                        out=pathlib.Path(out) / "greedy")
   return result
-
-
-def job_eval_episodes(config) -> int:
-  return 300
 
 
 def _benchmark(job):
@@ -86,7 +82,7 @@ def run(out="results/figure7", hours: float = 15.0, seed: int = 0, processes: in
                                   **{**overrides, **settings})
     config.check()
     configs[run_name(settings)] = config
-  task = dataclasses.replace(next(iter(configs.values()))).task()
+  task = next(iter(configs.values())).task()
   with multiprocessing.Manager() as manager:
     queue = manager.Queue()
     with multiprocessing.get_context("fork").Pool(processes) as pool:

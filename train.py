@@ -7,6 +7,7 @@
   python train.py evaluate --checkpoint results/learn --episodes 500 --out results/eval
   python train.py demo --episodes 5
   python train.py benchmarks --episodes 500 --out results/benchmarks
+  python train.py policy-eval --decision-steps 1100000 --out results/policy_eval
   python train.py replay --policy hand --episodes 3 --rerun replay.rrd
 """
 
@@ -78,6 +79,18 @@ def parser() -> argparse.ArgumentParser:
   e.add_argument("--episodes", type=positive_int, default=500)
   e.add_argument("--seed", type=non_negative_int, default=0)
   e.add_argument("--out", default="results/evaluate")
+  v = sub.add_parser("policy-eval", help="Section 5: learn V of the hand-coded policy, MC vs TD(0)")
+  v.add_argument("--decision-steps", type=positive_int, default=1_100_000)
+  v.add_argument("--test-steps", type=positive_int, default=100_000)
+  v.add_argument("--gamma", type=float, default=0.9)
+  v.add_argument("--seed", type=non_negative_int, default=0)
+  v.add_argument("--vision", choices=["full", "limited"], default="limited")
+  v.add_argument("--processes", type=positive_int, default=2)
+  v.add_argument("--alpha-mc", type=float, default=0.1)
+  v.add_argument("--passes-mc", type=positive_int, default=3)
+  v.add_argument("--alpha-td", type=float, default=0.1)
+  v.add_argument("--passes-td", type=positive_int, default=3)
+  v.add_argument("--out", default="results/policy_eval")
   r = sub.add_parser("replay", help="record episodes of a policy for the rerun viewer")
   r.add_argument("--policy", choices=POLICIES, default="hand")
   r.add_argument("--episodes", type=positive_int, default=3)
@@ -155,6 +168,22 @@ def main(argv=None) -> int:
         result = learning.evaluate(args.checkpoint, args.episodes, args.seed, args.out, bar)
       print(f"greedy: {result['mean_s']:.2f} ± {result['ci95_s']:.2f} s over {result['episodes']} "
             f"episodes ({result['hold_fraction']:.0%} hold); wrote {args.out}/summary.json")
+    elif args.command == "policy-eval":
+      from tqdm import tqdm
+      from keepaway_mj.experiments import policy_evaluation as pe
+      config = pe.EvalConfig(
+          decision_steps=args.decision_steps, test_steps=args.test_steps, gamma=args.gamma,
+          seed=args.seed, vision=args.vision, processes=args.processes, alpha_mc=args.alpha_mc,
+          passes_mc=args.passes_mc, alpha_td=args.alpha_td, passes_td=args.passes_td)
+      config.check()
+      with tqdm(total=args.decision_steps, unit="step", unit_scale=True,
+                desc="recording decision steps") as bar:
+        s = pe.run(config, args.out, progress=bar)
+      print(f"std of (estimate − return) on {s['test_steps']} test steps: constant "
+            f"{s['constant_std']:.3f}, Monte Carlo {s['mc_std']:.3f} ({s['mc_reduction_pct']:.1f}% "
+            f"less), TD(0) {s['td_std']:.3f} ({s['td_reduction_pct']:.1f}% less); MC vs TD "
+            f"p = {s['mc_vs_td_p']:.2f}")
+      print(f"wrote {args.out}/summary.json, table.csv, figure5.png and dataset.npz")
     elif args.command == "replay":
       from keepaway_mj.experiments import replay
       path = replay.record(args.policy, args.episodes, args.seed, args.rerun, spawn=args.spawn,

@@ -185,28 +185,43 @@ class Team:
     self.passing_to[:] = -1
     self.kick_dv[:] = 0.0
 
-  def act(self, observation, cycle: int):
-    """Returns (commands (players, 5), decisions made this cycle)."""
+  def plan(self, observation) -> list[int]:
+    """Every player's command for this cycle; returns the forwards at a decision step.
+
+    Their state variables are in `states[i]`; each needs `carry_out(i, action)` before
+    the commands are sent.
+    """
     world = self.world
-    heading = observation["self_heading"]
+    self._heading = observation["self_heading"]
     deciding = team_cycle(
         observation["position"], observation["velocity"], observation["age"],
-        observation["self_velocity"], heading, self.keepers, self.passing_to, self.c,
+        observation["self_velocity"], self._heading, self.keepers, self.passing_to, self.c,
         world.position, world.velocity, world.confidence, self.kick_dv, self.modes,
         self.commands, self.states, self.teammates)
     if not deciding:
-      return self.commands, ()
+      return []
+    return [i for i in range(self.keepers) if self.modes[i] == DECIDE]
+
+  def carry_out(self, i: int, action) -> None:
+    """Turns forward i's decision, 0 (Hold) or k (pass to the k-th nearest), into its command."""
+    if isinstance(action, (bool, np.bool_)) or not isinstance(action, (int, np.integer)) or not (
+        0 <= action < self.keepers):
+      raise ValueError(f"a decision must be an integer action 0 (hold) .. {self.keepers - 1} "
+                       f"(pass to the k-th nearest teammate), got {action!r}")
+    world = self.world
+    self.modes[i] = possession_command(i + 1, int(action), self.teammates[i], world.position[i],
+                                       world.velocity[i], self._heading[i], self.keepers,
+                                       self.passing_to, self.c, self.commands, self.kick_dv)
+
+  def act(self, observation, cycle: int):
+    """One cycle with the team's own decision policy: (commands, decisions made)."""
     decisions = []
-    for i in range(self.keepers):
-      if self.modes[i] != DECIDE:
-        continue
+    for i in self.plan(observation):
       state = self.states[i].copy()
       action = self.policy.decide(state, i, cycle)
-      if not 0 <= action < self.keepers:
-        raise ValueError(f"decision policy {type(self.policy).__name__} returned action "
-                         f"{action!r}; it must be 0 (hold) .. {self.keepers - 1} (pass)")
-      self.modes[i] = possession_command(i + 1, action, self.teammates[i], world.position[i],
-                                         world.velocity[i], heading[i], self.keepers,
-                                         self.passing_to, self.c, self.commands, self.kick_dv)
+      try:
+        self.carry_out(i, action)
+      except ValueError as e:
+        raise ValueError(f"decision policy {type(self.policy).__name__}: {e}") from None
       decisions.append(Decision(i, state, int(action), cycle))
     return self.commands, decisions

@@ -61,29 +61,53 @@ class Runner:
     self.total_cycles = 0
     self.step = None
 
-  def run_episode(self) -> EpisodeEnd:
-    """Plays one episode to its end and returns how it ended."""
+  def play(self):
+    """One episode as a generator: the one episode loop.
+
+    At each decision step it yields (forward, state variables, cycle) and expects the
+    action back through `send`; it returns the `EpisodeEnd`.  `run_episode` answers with
+    the team's decision policy; the gymnasium adapter answers with its caller's actions.
+    """
     env, team, task = self.env, self.team, self.task
     start = self.total_cycles
     self.step = env.reset()
     team.reset()
     while True:
-      commands, decisions = team.act(self.step.observation, task.cycle)
-      for decision in decisions:
+      for forward in team.plan(self.step.observation):
+        state = team.states[forward].copy()
+        action = yield forward, state, task.cycle
+        team.carry_out(forward, action)
+        decision = Decision(forward, state, int(action), task.cycle)
         for r in self._on_decision:
           r.on_decision(self, decision)
-      self.step = env.step(commands)
+      self.step = env.step(team.commands)
       self.total_cycles += 1
       for r in self._on_cycle:
         r.on_cycle(self)
       if self.step.last():
         break
     end = EpisodeEnd(self.episode, start, self.total_cycles, task.end_reason)
-    team.policy.end_episode(task.cycle)
+    if team.policy is not None:
+      team.policy.end_episode(task.cycle)
     for r in self.recorders:
       r.on_episode_end(self, end)
     self.episode += 1
     return end
+
+  def run_episode(self) -> EpisodeEnd:
+    """Plays one episode to its end with the team's decision policy."""
+    policy = self.team.policy
+    game = self.play()
+    try:
+      forward, state, cycle = next(game)
+      while True:
+        action = policy.decide(state, forward, cycle)
+        try:
+          forward, state, cycle = game.send(action)
+        except ValueError as e:
+          raise ValueError(f"decision policy {type(policy).__name__}: {e}") from None
+    except StopIteration as stop:
+      return stop.value
 
   def run(self, episodes: int, progress=None) -> list[EpisodeEnd]:
     """Plays `episodes` episodes; `progress` (e.g. a tqdm bar) is updated once per episode."""

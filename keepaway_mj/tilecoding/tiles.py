@@ -42,8 +42,12 @@ def _mix(h, v):
 
 
 @njit(cache=True)
-def _tiles(x, variables, widths, starts, counts, tilings, memory, out):
-  """Writes the active tile of every tiling of every group for state x into `out`."""
+def tiles_into(x, variables, widths, starts, counts, tilings, memory, out):
+  """Writes the active tile of every tiling of every group for state x into `out`.
+
+  Callable from other numba kernels with `TileCoder.kernel_args()`, so a learner can
+  stream tiles without materialising them for a whole data set.
+  """
   k = 0
   for g in range(starts.shape[0]):
     n = tilings[g]
@@ -62,7 +66,7 @@ def _tiles(x, variables, widths, starts, counts, tilings, memory, out):
 @njit(cache=True)
 def _batch_tiles(x, variables, widths, starts, counts, tilings, memory, out):
   for i in range(x.shape[0]):
-    _tiles(x[i], variables, widths, starts, counts, tilings, memory, out[i])
+    tiles_into(x[i], variables, widths, starts, counts, tilings, memory, out[i])
 
 
 @njit(cache=True)
@@ -108,8 +112,7 @@ class TileCoder:
     if x.shape != (self.n_variables,):
       raise ValueError(f"a state must have shape ({self.n_variables},), got {x.shape}")
     out = np.empty(self.n_tiles, np.int64)
-    _tiles(x, self._variables, self._widths, self._starts, self._counts, self._tilings,
-           self.memory, out)
+    tiles_into(x, *self.kernel_args(), out)
     return out
 
   def tiles_batch(self, x) -> np.ndarray:
@@ -118,9 +121,12 @@ class TileCoder:
     if x.ndim != 2 or x.shape[1] != self.n_variables:
       raise ValueError(f"states must have shape (N, {self.n_variables}), got {x.shape}")
     out = np.empty((x.shape[0], self.n_tiles), np.int64)
-    _batch_tiles(x, self._variables, self._widths, self._starts, self._counts, self._tilings,
-                 self.memory, out)
+    _batch_tiles(x, *self.kernel_args(), out)
     return out
+
+  def kernel_args(self) -> tuple:
+    """(variables, widths, starts, counts, tilings, memory): `tiles_into`'s arguments."""
+    return (self._variables, self._widths, self._starts, self._counts, self._tilings, self.memory)
 
   def describe(self) -> dict:
     """A JSON-able description, for configs and checkpoints."""

@@ -73,12 +73,17 @@ def parser() -> argparse.ArgumentParser:
   l.add_argument("--tilings", choices=["2001", "2005"], default="2001")
   l.add_argument("--out", default="results/learn")
   l.add_argument("--resume", metavar="DIR", help="continue the interrupted run in DIR")
+  l.add_argument("--rerun", metavar="OUT.rrd", help="record play, action values and the curve")
+  l.add_argument("--rerun-every", type=positive_int, default=100,
+                 help="record every N-th episode's play (default 100)")
   add_task_flags(l)
   e = sub.add_parser("evaluate", help="greedy play of a saved policy")
   e.add_argument("--checkpoint", required=True, metavar="DIR", help="a learn run's folder")
   e.add_argument("--episodes", type=positive_int, default=500)
   e.add_argument("--seed", type=non_negative_int, default=0)
   e.add_argument("--out", default="results/evaluate")
+  e.add_argument("--rerun", metavar="OUT.rrd", help="record the greedy episodes for rerun")
+  e.add_argument("--rerun-every", type=positive_int, default=1)
   v = sub.add_parser("policy-eval", help="Section 5: learn V of the hand-coded policy, MC vs TD(0)")
   v.add_argument("--decision-steps", type=positive_int, default=1_100_000)
   v.add_argument("--test-steps", type=positive_int, default=100_000)
@@ -102,6 +107,15 @@ def parser() -> argparse.ArgumentParser:
 
 def task_overrides(args) -> dict:
   return dict(vision=args.vision, keepers=args.keepers, takers=args.takers, region=args.region)
+
+
+def rerun_recording(args, kind):
+  """The --rerun recording as a context (or a null one without --rerun)."""
+  import contextlib
+  if not getattr(args, "rerun", None):
+    return contextlib.nullcontext(None)
+  from keepaway_mj.views.rerun_view import recording
+  return recording(args.rerun, f"{kind}-{args.seed}")
 
 
 def make_check(config) -> None:
@@ -155,17 +169,26 @@ def main(argv=None) -> int:
         config.check()
         make_check(config)
         out, hours = args.out, args.hours
-      with tqdm(total=hours, unit="sim h",
-                bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} sim h [{elapsed}<{remaining}]") as bar:
-        result = learning.run(config, out, resume=bool(args.resume), progress=bar)
+      with rerun_recording(args, "learn") as rec, tqdm(
+          total=hours, unit="sim h",
+          bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} sim h [{elapsed}<{remaining}]") as bar:
+        views = learning.rerun_views(rec, config or learning.config_from_checkpoint(
+            learning.load_checkpoint(f"{out}/checkpoint.npz")), args.rerun_every) if rec else []
+        result = learning.run(config, out, resume=bool(args.resume), progress=bar,
+                              recorders=views)
       print(f"{result['episodes']} episodes, {result['sim_hours']:.2f} simulated h in "
             f"{result['wall_s']:.0f} s ({result['real_time_factor']}x real time); mean of the last "
             f"{min(result['episodes'], result['config']['window'])}: {result['final_mean_s']:.2f} s")
     elif args.command == "evaluate":
       from tqdm import tqdm
       from keepaway_mj.experiments import learning
-      with tqdm(total=args.episodes, unit="episode") as bar:
-        result = learning.evaluate(args.checkpoint, args.episodes, args.seed, args.out, bar)
+      with rerun_recording(args, "evaluate") as rec, tqdm(total=args.episodes,
+                                                           unit="episode") as bar:
+        views = learning.rerun_views(rec, learning.config_from_checkpoint(
+            learning.load_checkpoint(f"{args.checkpoint}/checkpoint.npz")), args.rerun_every,
+            curve=False) if rec else []
+        result = learning.evaluate(args.checkpoint, args.episodes, args.seed, args.out, bar,
+                                   recorders=views)
       print(f"greedy: {result['mean_s']:.2f} ± {result['ci95_s']:.2f} s over {result['episodes']} "
             f"episodes ({result['hold_fraction']:.0%} hold); wrote {args.out}/summary.json")
     elif args.command == "policy-eval":

@@ -34,3 +34,20 @@ def test_replay_needs_an_rrd_path(tmp_path):
   import pytest
   with pytest.raises(ValueError, match=".rrd"):
     replay.record("hand", 1, seed=0, path=tmp_path / "r.txt")
+
+
+def test_a_learning_recording_has_action_values_decisions_and_the_curve(tmp_path):
+  from keepaway_mj.experiments import learning
+  from keepaway_mj.views.rerun_view import recording
+  config = learning.LearnConfig(hours=0.1, seed=2)
+  with recording(tmp_path / "learn.rrd", "test") as rec:
+    result = learning.run(config, tmp_path / "run", recorders=learning.rerun_views(rec, config, 10))
+  rows = rows_by_entity(tmp_path / "learn.rrd")
+  q = [e for e in rows if e.startswith("/q_values/")]
+  assert {e.rsplit("/", 1)[1] for e in q} == {"hold", "pass_1", "pass_2"}
+  decisions = rows["/decisions"]
+  assert decisions > 0 and all(rows[e] <= decisions for e in q)
+  assert rows["/learning_curve/duration_s"] == result["episodes"]
+  recorded = len(range(0, result["episodes"], 10))
+  assert rows["/episodes"] == recorded
+  assert list(chunk.RrdReader(str(tmp_path / "learn.rrd")).blueprints())   # a default layout

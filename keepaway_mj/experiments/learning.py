@@ -140,6 +140,14 @@ def config_from_checkpoint(saved) -> LearnConfig:
   return LearnConfig(**json.loads(str(saved["config"])))
 
 
+def rerun_views(recording, config: LearnConfig, every: int, curve: bool = True) -> list:
+  """The rerun recorders of a learning run: every `every`-th episode's play, and the curve."""
+  from keepaway_mj.views.rerun_view import LearningCurveView, RerunView
+  views = [RerunView(recording, config.keepers, config.takers, config.region, config.vision,
+                     every)]
+  return views + [LearningCurveView(recording)] if curve else views
+
+
 def plot_curve(curve_rows, path, window: int, title: str) -> None:
   import matplotlib
   matplotlib.use("Agg")
@@ -175,11 +183,12 @@ def summary(config, curve_rows, learner, wall_s, cycles_per_s) -> dict:
 
 
 def run(config: LearnConfig, out, resume: bool = False, progress=None, interrupt_after=None,
-        checkpoint_every_episodes=None) -> dict:
+        checkpoint_every_episodes=None, recorders=()) -> dict:
   """Runs (or resumes) one learning run into folder `out`; returns its summary.
 
-  `interrupt_after` (tests) raises KeyboardInterrupt after that many episodes in this
-  call; `checkpoint_every_episodes` (tests) checkpoints on an episode count too.
+  `recorders` also listen to the runner (a rerun view, say).  `interrupt_after` (tests)
+  raises KeyboardInterrupt after that many episodes in this call;
+  `checkpoint_every_episodes` (tests) checkpoints on an episode count too.
   """
   out = pathlib.Path(out)
   if resume:
@@ -188,7 +197,8 @@ def run(config: LearnConfig, out, resume: bool = False, progress=None, interrupt
   config.check()
   env = tasks.load(seed=config.seed, **config.task())
   learner = make_learner(config)
-  runner = Runner(env, Team(config.keepers, config.takers, config.region, learner))
+  runner = Runner(env, Team(config.keepers, config.takers, config.region, learner),
+                  list(recorders))
   curve, wall_before = Curve(), 0.0
   if resume:
     learner.load_state(saved)
@@ -238,7 +248,7 @@ def run(config: LearnConfig, out, resume: bool = False, progress=None, interrupt
   return result
 
 
-def evaluate(checkpoint_dir, episodes: int, seed: int, out=None, progress=None) -> dict:
+def evaluate(checkpoint_dir, episodes: int, seed: int, out=None, progress=None, recorders=()) -> dict:
   """Greedy play (no exploration, no learning) of a saved policy; writes out/summary.json."""
   saved = load_checkpoint(pathlib.Path(checkpoint_dir) / "checkpoint.npz")
   config = config_from_checkpoint(saved)
@@ -248,7 +258,7 @@ def evaluate(checkpoint_dir, episodes: int, seed: int, out=None, progress=None) 
   env = tasks.load(seed=seed, **config.task())
   durations = Durations()
   Runner(env, Team(config.keepers, config.takers, config.region, learner),
-         [durations]).run(episodes, progress)
+         [durations, *recorders]).run(episodes, progress)
   result = summarize(durations.ends)
   result.update(hold_fraction=float(learner.action_counts[0] / max(learner.action_counts.sum(), 1)),
                 checkpoint=str(checkpoint_dir), seed=seed, trained_hours=int(saved["cycles"]) /

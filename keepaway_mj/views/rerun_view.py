@@ -1,11 +1,21 @@
-"""A rerun recording of play: the field, the players by team with headings and skills, the ball,
-and every decision, on a `cycle` timeline and a `sim_time` timeline.
+"""Rerun recordings of play and of learning.
+
+`RerunView` records the field, the players by team with headings and skills, the ball,
+and every decision, on a `cycle` timeline and a `sim_time` timeline, for every N-th
+episode.  When the decision policy is a tile-coded learner it also logs the deciding
+forward's value of every action at each decision.  `LearningCurveView` logs each
+episode's duration, and a running mean, against simulated training time on a
+timeline of its own.  `recording` opens an .rrd file with a default blueprint: the
+field, the action values and the learning curve side by side.
 """
 
+import contextlib
 import math
+import pathlib
 
 import numpy as np
 import rerun as rr
+import rerun.blueprint as rrb
 
 from keepaway_mj import params
 from keepaway_mj.experiments.runner import Recorder
@@ -16,12 +26,44 @@ BALL_COLOUR, LINE_COLOUR, CONE_COLOUR = (245, 245, 245), (255, 255, 255), (255, 
 CONE_LENGTH = 6.0       # m drawn along each edge of a limited-vision view cone
 
 
+BLUEPRINT = rrb.Blueprint(
+    rrb.Horizontal(
+        rrb.Spatial3DView(origin="/field", name="field"),
+        rrb.Vertical(rrb.TimeSeriesView(origin="/q_values", name="action values at decisions"),
+                     rrb.TimeSeriesView(origin="/learning_curve", name="learning curve"),
+                     rrb.TextLogView(origin="/decisions", name="decisions")),
+        column_shares=[3, 2]),
+    collapse_panels=True)
+
+
+@contextlib.contextmanager
+def recording(path, recording_id: str):
+  """An .rrd recording written beside `path` and renamed into place when the block ends cleanly."""
+  path = pathlib.Path(path)
+  if path.suffix != ".rrd":
+    raise ValueError(f"the rerun recording must be an .rrd file, got {str(path)!r}")
+  path.parent.mkdir(parents=True, exist_ok=True)
+  partial = path.with_name(f".{path.name}.partial")
+  rec = rr.RecordingStream("keepaway_mj", recording_id=recording_id)
+  rec.save(partial)
+  rec.send_blueprint(BLUEPRINT)
+  try:
+    yield rec
+  finally:
+    rec.disconnect()
+  partial.replace(path)
+
+
 class RerunView(Recorder):
-  """Logs every cycle of every episode to a rerun `RecordingStream`."""
+  """Logs every cycle of every `every`-th episode to a rerun `RecordingStream`."""
 
   def __init__(self, recording: rr.RecordingStream, keepers: int, takers: int, region: float,
-               vision: str):
+               vision: str, every: int = 1):
+    if not (isinstance(every, int) and every >= 1):
+      raise ValueError(f"rerun_every must be a positive integer, got {every!r}")
     self.rec, self.keepers, self.takers, self.vision = recording, keepers, takers, vision
+    self.every = every
+    self.actions = ["hold"] + [f"pass_{k}" for k in range(1, keepers)]
     self.names = [f"keeper_{i}" for i in range(keepers)] + [f"taker_{j}" for j in range(takers)]
     half = region / 2
     corners = [[-half, -half, 0], [half, -half, 0], [half, half, 0], [-half, half, 0],
@@ -33,7 +75,12 @@ class RerunView(Recorder):
     self.rec.set_time("cycle", sequence=runner.total_cycles)
     self.rec.set_time("sim_time", duration=runner.total_cycles * params.TIMING.cycle_s)
 
+  def _recorded(self, runner) -> bool:
+    return runner.episode % self.every == 0
+
   def on_cycle(self, runner) -> None:
+    if not self._recorded(runner):
+      return
     self._time(runner)
     pos, _, heading = runner.env.physics.state()
     players = pos[1:]
@@ -61,7 +108,14 @@ class RerunView(Recorder):
       self.rec.log("field/view_cones", rr.LineStrips3D(cones, colors=[CONE_COLOUR], radii=0.02))
 
   def on_decision(self, runner, decision) -> None:
+    if not self._recorded(runner):
+      return
     self._time(runner)
+    policy = runner.team.policy
+    if hasattr(policy, "q") and hasattr(policy, "coder"):
+      q = policy.q(decision.forward, policy.coder.tiles(decision.state))
+      for name, value in zip(self.actions, q):
+        self.rec.log(f"q_values/{self.names[decision.forward]}/{name}", rr.Scalars(float(value)))
     if decision.action == 0:
       text = f"{self.names[decision.forward]}: HoldBall"
     else:
@@ -69,6 +123,23 @@ class RerunView(Recorder):
     self.rec.log("decisions", rr.TextLog(text))
 
   def on_episode_end(self, runner, end) -> None:
+    if not self._recorded(runner):
+      return
     self._time(runner)
     self.rec.log("episodes", rr.TextLog(
         f"episode {end.episode} ended ({end.reason}) after {end.duration_s:.1f} s"))
+
+
+class LearningCurveView(Recorder):
+  """Episode durations against simulated training time, on the `training_time` timeline."""
+
+  def __init__(self, recording: rr.RecordingStream, window: int = 100):
+    self.rec, self.window, self.recent = recording, window, []
+
+  def on_episode_end(self, runner, end) -> None:
+    self.recent = (self.recent + [end.duration_s])[-self.window:]
+    # Only the training timeline: this curve has no place on the cycle timelines.
+    self.rec.reset_time()
+    self.rec.set_time("training_time", duration=end.end_cycle * params.TIMING.cycle_s)
+    self.rec.log("learning_curve/duration_s", rr.Scalars(end.duration_s))
+    self.rec.log(f"learning_curve/mean_of_{self.window}", rr.Scalars(float(np.mean(self.recent))))

@@ -1,0 +1,1 @@
+"""Standard interfaces over the runner and the task: gymnasium (decision level), PettingZoo (cycle level)."""

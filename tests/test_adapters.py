@@ -1,7 +1,5 @@
 """The gymnasium and PettingZoo adapters."""
 
-import math
-
 import gymnasium
 import numpy as np
 import pytest
@@ -13,8 +11,9 @@ from keepaway_mj.decisions.state_variables import state_variables
 
 
 def test_check_env_passes():
-  check_env(KeepawayEnv())
-  check_env(KeepawayEnv(vision="limited", keepers=4, takers=3, region=25.0))
+  check_env(gymnasium.make("keepaway_mj/Keepaway-v0").unwrapped)
+  check_env(gymnasium.make("keepaway_mj/Keepaway-v0", vision="limited", keepers=4, takers=3,
+                           region=25.0).unwrapped)
 
 
 def test_make_with_and_without_the_import():

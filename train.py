@@ -118,14 +118,6 @@ def rerun_recording(args, kind):
   return recording(args.rerun, f"{kind}-{args.seed}")
 
 
-def make_check(config) -> None:
-  """Builds the run's task and learner once, so a bad value fails before any output is written."""
-  from keepaway_mj import tasks
-  from keepaway_mj.experiments import learning
-  tasks.load(seed=config.seed, **config.task())
-  learning.make_learner(config)
-
-
 def main(argv=None) -> int:
   p = parser()
   args = p.parse_args(argv)
@@ -167,7 +159,6 @@ def main(argv=None) -> int:
             epsilon=args.epsilon if args.epsilon is not None else (0.01 if sarsa else 0.0),
             lam=args.lam, tilings=args.tilings, seed=args.seed, **task_overrides(args))
         config.check()
-        make_check(config)
         out, hours = args.out, args.hours
       with rerun_recording(args, "learn") as rec, tqdm(
           total=hours, unit="sim h",

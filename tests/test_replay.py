@@ -51,3 +51,12 @@ def test_a_learning_recording_has_action_values_decisions_and_the_curve(tmp_path
   recorded = len(range(0, result["episodes"], 10))
   assert rows["/episodes"] == recorded
   assert list(chunk.RrdReader(str(tmp_path / "learn.rrd")).blueprints())   # a default layout
+
+
+def test_a_failed_recording_leaves_no_file(tmp_path):
+  import pytest
+  from keepaway_mj.views.rerun_view import recording
+  with pytest.raises(RuntimeError):
+    with recording(tmp_path / "x.rrd", "fail"):
+      raise RuntimeError("boom")
+  assert list(tmp_path.iterdir()) == []

@@ -39,15 +39,13 @@ def believe(position, velocity, age, players_from, c, pos_out, vel_out, conf_out
 
 
 class WorldModel:
-  """Beliefs of every agent: position, velocity (agents, objects, 2) and confidence."""
+  """Beliefs of every agent: position, velocity (agents, objects, 2) and confidence.
+
+  The team's kernel refreshes them with `believe` every cycle.
+  """
 
   def __init__(self, agents: int, constants):
     self.c = constants
     self.position = np.zeros((agents, agents + 1, 2))
     self.velocity = np.zeros((agents, agents + 1, 2))
     self.confidence = np.zeros((agents, agents + 1))
-
-  def update(self, observation) -> None:
-    """Refreshes every agent's beliefs from an observation."""
-    believe(observation["position"], observation["velocity"], observation["age"], 1, self.c,
-            self.position, self.velocity, self.confidence)

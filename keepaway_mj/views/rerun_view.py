@@ -49,8 +49,11 @@ def recording(path, recording_id: str):
   rec.send_blueprint(BLUEPRINT)
   try:
     yield rec
-  finally:
+  except BaseException:
     rec.disconnect()
+    partial.unlink(missing_ok=True)
+    raise
+  rec.disconnect()
   partial.replace(path)
 
 

@@ -4,7 +4,8 @@
 
 Prints cycles per second and the real-time factor (simulated s / wall s) of the
 runner, the best of `repeats` runs, and where the time goes: the team's skills and
-decisions (`Team.act`), the task (`env.step` less physics), and the physics.
+decisions (`Team.plan`, `carry_out` and the policy), the task (`env.step` less physics),
+and the physics.
 """
 
 import argparse
@@ -27,34 +28,34 @@ def runner_rate(env, team, cycles):
 
 
 def breakdown(env, team, cycles):
-  """Mean µs per cycle in Team.act, in env.step and in the physics alone, timed in the loop."""
+  """Mean µs per cycle in the team (skills and decisions), in env.step and in the physics.
+
+  The runner plays as usual; its calls into the team, the task and MuJoCo are timed.
+  """
   clock = time.perf_counter
-  physics = env.physics
-  physics_step = physics.step
-  spent = {"physics": 0.0}
+  spent = {"team": 0.0, "step": 0.0, "physics": 0.0}
 
-  def timed_step(n):
-    t = clock()
-    physics_step(n)
-    spent["physics"] += clock() - t
+  def timed(key, fn):
+    def wrapper(*args):
+      t = clock()
+      result = fn(*args)
+      spent[key] += clock() - t
+      return result
+    return wrapper
 
-  physics.step = timed_step
-  act = step = 0.0
-  ts = env.reset()
-  team.reset()
-  for _ in range(cycles):
-    t0 = clock()
-    commands, _ = team.act(ts.observation, env.task.cycle)
-    t1 = clock()
-    ts = env.step(commands)
-    t2 = clock()
-    act, step = act + t1 - t0, step + t2 - t1
-    if ts.last():
-      ts = env.reset()
-      team.reset()
-  del physics.step
-  scale = 1e6 / cycles
-  return act * scale, (step - spent["physics"]) * scale, spent["physics"] * scale
+  team.plan, team.carry_out = timed("team", team.plan), timed("team", team.carry_out)
+  team.policy.decide = timed("team", team.policy.decide)
+  env.step, env.physics.step = timed("step", env.step), timed("physics", env.physics.step)
+  runner = Runner(env, team)
+  while runner.total_cycles < cycles:
+    runner.run_episode()
+  for obj, names in ((team, ("plan", "carry_out")), (team.policy, ("decide",)),
+                     (env, ("step",)), (env.physics, ("step",))):
+    for name in names:
+      del obj.__dict__[name]
+  scale = 1e6 / runner.total_cycles
+  return (spent["team"] * scale, (spent["step"] - spent["physics"]) * scale,
+          spent["physics"] * scale)
 
 
 def main():
@@ -72,7 +73,7 @@ def main():
   act, task, physics = breakdown(env, team, args.cycles)
   print(f"policy={args.policy} vision={args.vision}: {rate:.0f} cycles/s, "
         f"{rate * params.TIMING.cycle_s:.0f}x real time ({1e6 / rate:.1f} µs/cycle)")
-  print(f"  in the loop: Team.act {act:.1f} µs, env.step without physics {task:.1f} µs, "
+  print(f"  in the runner: team {act:.1f} µs, env.step without physics {task:.1f} µs, "
         f"physics (mj_step x{params.TIMING.substeps}) {physics:.1f} µs")
 
 

@@ -70,6 +70,8 @@ def parser() -> argparse.ArgumentParser:
   l.add_argument("--epsilon", type=float, default=None, help="default 0 (q) or 0.01 (sarsa)")
   l.add_argument("--lam", type=float, default=0.0, help="Sarsa's lambda")
   l.add_argument("--learner", choices=["q", "sarsa"], default="q")
+  l.add_argument("--counter", choices=["cycles", "paper"], default="cycles",
+                 help="Q-learning's decision counter: every cycle (default) or the paper's")
   l.add_argument("--tilings", choices=["2001", "2005"], default="2001")
   l.add_argument("--out", default="results/learn")
   l.add_argument("--resume", metavar="DIR", help="continue the interrupted run in DIR")
@@ -157,7 +159,8 @@ def main(argv=None) -> int:
             hours=args.hours, learner=args.learner, alpha=args.alpha,
             gamma=args.gamma if args.gamma is not None else (1.0 if sarsa else 0.99),
             epsilon=args.epsilon if args.epsilon is not None else (0.01 if sarsa else 0.0),
-            lam=args.lam, tilings=args.tilings, seed=args.seed, **task_overrides(args))
+            lam=args.lam, counter=args.counter, tilings=args.tilings, seed=args.seed,
+            **task_overrides(args))
         config.check()
         out, hours = args.out, args.hours
       with rerun_recording(args, "learn") as rec, tqdm(

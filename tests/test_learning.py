@@ -72,6 +72,30 @@ def test_q_learning_updates_match_the_formula_by_hand():
                              rtol=1e-12)
 
 
+def test_the_papers_counter_skips_consecutive_holds_and_counts_only_free_cycles():
+  learner = QLearner(3, small_coder(), alpha=ALPHA, gamma=GAMMA, seed=0, counter="paper")
+  learner.weights[...] = np.random.default_rng(2).normal(0, 0.1, learner.weights.shape)
+  learner.trace = True
+  s0, s1, s2 = np.array([0.2, 5.3]), np.array([1.4, 2.2]), np.array([3.3, 0.7])
+  learner.on_cycle(True)
+  a0 = learner.decide(s0, 0, 10)
+  learner.on_cycle(True)                     # still kickable: the counter stays 0
+  a1 = learner.decide(s1, 0, 11)
+  assert learner.td_errors == []             # consecutive holds: no update at all
+  q1 = q_by_hand(learner, 0, s1)[a1]
+  for _ in range(3):
+    learner.on_cycle(False)                  # the ball travels: counter 3
+  q_other = q_by_hand(learner, 0, s2)
+  a2 = learner.decide(s2, 1, 15)
+  assert learner.td_errors == [(0, pytest.approx(GAMMA ** 3 * q_other.max() - q1))]
+  q2 = q_by_hand(learner, 1, s2)[a2]
+  learner.on_cycle(False)
+  learner.on_cycle(False)
+  learner.end_episode(30)                    # cycle numbers do not matter to this counter
+  assert learner.td_errors[1] == (1, pytest.approx(-1.0 * GAMMA ** 1 - q2))
+  assert (learner.counter == -1).all()
+
+
 def test_sarsa_rewards_the_cycles_elapsed():
   learner = SarsaLearner(3, small_coder(), alpha=ALPHA, gamma=1.0, epsilon=0.0, seed=0)
   learner.weights[...] = np.random.default_rng(1).normal(0, 0.1, learner.weights.shape)

@@ -15,7 +15,14 @@ F = params.FRAMEWORK
 
 
 class DecisionPolicy:
-  """The interface learners and benchmark policies share."""
+  """The interface learners and benchmark policies share.
+
+  A policy that also needs to know, every cycle, whether any forward can kick the ball
+  (the paper's Q-learning counter does) sets `wants_cycles = True` and gets
+  `on_cycle(forward_has_ball)` from the runner before the cycle's decisions.
+  """
+
+  wants_cycles = False
 
   def decide(self, state: np.ndarray, forward: int, cycle: int) -> int:
     raise NotImplementedError

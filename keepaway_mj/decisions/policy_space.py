@@ -202,6 +202,11 @@ class Team:
       return []
     return [i for i in range(self.keepers) if self.modes[i] == DECIDE]
 
+  def forward_has_ball(self) -> bool:
+    """Whether, by the plan of this cycle, any forward has the ball within kicking range."""
+    modes = self.modes[:self.keepers]
+    return bool(((modes == DECIDE) | (modes == PASS)).any())
+
   def carry_out(self, i: int, action) -> None:
     """Turns forward i's decision, 0 (Hold) or k (pass to the k-th nearest), into its command."""
     if isinstance(action, (bool, np.bool_)) or not isinstance(action, (int, np.integer)) or not (

@@ -42,6 +42,7 @@ class LearnConfig:
   gamma: float = 0.99             # per cycle (Sarsa: the framework uses 1)
   epsilon: float = 0.0            # forced random actions
   lam: float = 0.0                # Sarsa's λ
+  counter: str = "cycles"         # Q-learning's counter: "cycles" or "paper" (see q_learning)
   tilings: str = "2001"
   memory: int = tiling_presets.DEFAULT_MEMORY
   vision: str = "full"
@@ -75,7 +76,7 @@ def make_learner(config: LearnConfig, learn: bool = True):
   common = dict(alpha=config.alpha, gamma=config.gamma, epsilon=config.epsilon if learn else 0.0,
                 seed=config.seed + 1, learn=learn)
   if config.learner == "q":
-    return QLearner(config.keepers, coder, **common)
+    return QLearner(config.keepers, coder, counter=config.counter, **common)
   return SarsaLearner(config.keepers, coder, lam=config.lam, **common)
 
 

@@ -72,8 +72,12 @@ class Runner:
     start = self.total_cycles
     self.step = env.reset()
     team.reset()
+    policy_cycle = team.policy is not None and team.policy.wants_cycles
     while True:
-      for forward in team.plan(self.step.observation):
+      deciding = team.plan(self.step.observation)
+      if policy_cycle:
+        team.policy.on_cycle(team.forward_has_ball())
+      for forward in deciding:
         state = team.states[forward].copy()
         action = yield forward, state, task.cycle
         team.carry_out(forward, action)

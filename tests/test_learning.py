@@ -215,3 +215,31 @@ def test_cli_errors(tmp_path, flags, word):
                        capture_output=True, text=True)
   assert run.returncode == 2 and word in run.stderr, run.stderr
   assert not (tmp_path / "o").exists()
+
+
+def test_resuming_a_finished_run_keeps_its_results(small_run):
+  out, _, result = small_run
+  again = learning.run(None, out, resume=True)
+  assert again["episodes"] == result["episodes"]
+  assert again["cycles_per_s"] == result["cycles_per_s"]
+
+
+def test_figure7_refuses_a_folder_with_other_settings(small_run, tmp_path):
+  import shutil
+  from keepaway_mj.experiments import figure7
+  out, _, _ = small_run
+  shutil.copytree(out, tmp_path / "alpha_1_32")
+  with pytest.raises(ValueError, match="other settings"):
+    figure7.run(tmp_path, hours=0.08)
+
+
+def test_figure7_writes_its_folder(tmp_path):
+  from keepaway_mj.experiments import figure7
+  result = figure7.run(tmp_path, hours=0.03, bench_episodes=20)
+  assert set(result["runs"]) == {figure7.run_name(r) for r in figure7.RUNS}
+  for name, run in result["runs"].items():
+    assert (tmp_path / name / "curve.csv").exists() and (tmp_path / name / "greedy").is_dir()
+    assert run["final_mean_s"] > 0 and 0 <= run["hold_fraction"] <= 1
+  assert set(result["benchmarks"]) == set(figure7.BENCHMARKS)
+  assert (tmp_path / "learning_curve.png").read_bytes()[:4] == b"\x89PNG"
+  assert json.loads((tmp_path / "summary.json").read_text())["hours_per_run"] == 0.03

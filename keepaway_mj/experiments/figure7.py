@@ -27,7 +27,7 @@ def _learn(job):
   config, out, queue = job
   progress = _QueueProgress(queue)
   result = learning.run(config, out, resume=(pathlib.Path(out) / "checkpoint.npz").exists(),
-                        progress=progress)
+                        progress=progress)     # an interrupted job picks up where it stopped
   result["greedy"] = learning.evaluate(out, GREEDY_EPISODES, seed=config.seed + 7,
                                        out=pathlib.Path(out) / "greedy")
   return result
@@ -82,6 +82,12 @@ def run(out="results/figure7", hours: float = 15.0, seed: int = 0, processes: in
                                   **{**overrides, **settings})
     config.check()
     configs[run_name(settings)] = config
+  for name, config in configs.items():
+    checkpoint = out / name / "checkpoint.npz"
+    if checkpoint.exists() and learning.config_from_checkpoint(
+        learning.load_checkpoint(checkpoint)) != config:
+      raise ValueError(f"{out / name} holds a run with other settings; remove it or choose "
+                       "another --out")
   task = next(iter(configs.values())).task()
   with multiprocessing.Manager() as manager:
     queue = manager.Queue()

@@ -240,7 +240,10 @@ def run(config: LearnConfig, out, resume: bool = False, progress=None, interrupt
       raise KeyboardInterrupt(f"interrupted after {episodes_here} episodes (test)")
   checkpoint()
   wall = wall_before + time.perf_counter() - start
-  rate = (runner.total_cycles - cycles_at_start) / max(time.perf_counter() - start, 1e-9)
+  if runner.total_cycles > cycles_at_start:
+    rate = (runner.total_cycles - cycles_at_start) / max(time.perf_counter() - start, 1e-9)
+  else:     # resumed when already finished: keep the speed it was measured at
+    rate = json.loads((out / "summary.json").read_text())["cycles_per_s"]
   result = summary(config, curve.rows, learner, wall, rate)
   atomic.write_json(out / "summary.json", result)
   plot_curve(curve.rows, out / "learning_curve.png", config.window,

@@ -93,8 +93,11 @@ TURN = Turn()
 VISION = Vision()
 COACH = Coach()
 
-# 0.3 + 0.085 + 0.7 = 1.085 m, centre to centre.
-KICKABLE_RADIUS = PLAYER.radius + BALL.radius + KICK.kickable_margin
+# Derived numbers both the task and the skills use.
+TOUCH = PLAYER.radius + BALL.radius                       # 0.385 m: centres when touching
+KICKABLE_RADIUS = TOUCH + KICK.kickable_margin            # 1.085 m, centre to centre
+KICK_ACCEL_FULL = KICK.power_max * KICK.power_rate        # 2.7 m/cycle at f = 1
+DASH_ACCEL_FULL = DASH.power_max * DASH.power_rate        # 0.6 m/cycle²
 
 
 def damping(body: Body, timing: Timing = TIMING) -> float:

@@ -51,7 +51,10 @@ class TileLearner(DecisionPolicy):
     return int(best[0] if len(best) == 1 else self.random.choice(best))
 
   def remember(self, forward: int, action: int, tiles, cycle: int) -> None:
-    """Records the decision an update will later be owed for."""
+    """Counts the decision and, when learning, records it for the update it will be owed."""
+    if not self.learn:
+      self.action_counts[action] += 1
+      return
     self.pending[forward] = True
     self.last_action[forward] = action
     self.last_tiles[forward] = tiles

@@ -77,13 +77,9 @@ class QLearner(TileLearner):
         if f != forward:
           self.pending[f] = False
           self.counter[f] = -1
-    q = self.q(forward, tiles)
-    action = self.choose(q)
-    if self.learn:
-      self.remember(forward, action, tiles, cycle)
-      self.counter[forward] = 0
-    else:
-      self.action_counts[action] += 1
+    action = self.choose(self.q(forward, tiles))
+    self.remember(forward, action, tiles, cycle)
+    self.counter[forward] = 0
     return action
 
   def end_episode(self, cycle):

@@ -58,12 +58,9 @@ class SarsaLearner(TileLearner):
     tiles = self.coder.tiles(state)
     q = self.q(forward, tiles)
     action = self.choose(q)
-    if self.learn:
-      if self.pending[forward]:
-        self._learn(forward, cycle, q[action])
-      self.remember(forward, action, tiles, cycle)
-    else:
-      self.action_counts[action] += 1
+    if self.learn and self.pending[forward]:
+      self._learn(forward, cycle, q[action])
+    self.remember(forward, action, tiles, cycle)
     return action
 
   def end_episode(self, cycle):

@@ -40,21 +40,20 @@ class SkillConstants(NamedTuple):
 
 def make(region: float) -> SkillConstants:
   """The constants for a square region of side `region` metres."""
-  dash = params.DASH.power_max * params.DASH.power_rate
   return SkillConstants(
       kickable_radius=params.KICKABLE_RADIUS,
-      touch=params.PLAYER.radius + params.BALL.radius,
+      touch=params.TOUCH,
       kickable_margin=params.KICK.kickable_margin,
       kick_dir_weight=params.KICK.dir_weight,
       kick_dist_weight=params.KICK.dist_weight,
-      kick_accel_full=params.KICK.power_max * params.KICK.power_rate,
+      kick_accel_full=params.KICK_ACCEL_FULL,
       ball_speed_max=params.BALL.speed_max,
       ball_decay=params.BALL.decay,
       ball_step=params.substep_displacement(params.BALL.decay),
       player_decay=params.PLAYER.decay,
       player_step=params.substep_displacement(params.PLAYER.decay),
-      dash_accel_full=dash,
-      player_speed=dash / (1.0 - params.PLAYER.decay),
+      dash_accel_full=params.DASH_ACCEL_FULL,
+      player_speed=params.DASH_ACCEL_FULL / (1.0 - params.PLAYER.decay),
       turn_full=math.radians(params.TURN.max_deg),
       turn_inertia=params.TURN.inertia_moment,
       hold_distance=F.hold_distance,

@@ -38,6 +38,19 @@ def positive_float(text: str) -> float:
   return value
 
 
+def hours_bar(total: float, digits: int, **kwargs):
+  """A progress bar in simulated hours.  A run's last episode ends past its total, so updates
+  stop at the total (tqdm would otherwise warn and show a negative time left)."""
+  from tqdm import tqdm
+
+  class HoursBar(tqdm):
+    def update(self, n=1):
+      return super().update(max(0.0, min(n, self.total - self.n)))
+
+  return HoursBar(total=total, unit="sim h", bar_format="{l_bar}{bar}| {n:.%df}/{total:.%df} sim h "
+                  "[{elapsed}<{remaining}]" % (digits, digits), **kwargs)
+
+
 def add_task_flags(p: argparse.ArgumentParser) -> None:
   p.add_argument("--seed", type=non_negative_int, default=0)
   p.add_argument("--vision", choices=["full", "limited"], default="full")
@@ -138,16 +151,12 @@ def main(argv=None) -> int:
       print(benchmarks.table(results))
       print(f"wrote {args.out}/benchmarks.json and {args.out}/histograms.png")
     elif args.command == "figure7":
-      from tqdm import tqdm
       from keepaway_mj.experiments import figure7
-      total = args.hours * len(figure7.RUNS)
-      with tqdm(total=total, unit="sim h", desc="learning (5 runs)",
-                bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim h [{elapsed}<{remaining}]") as bar:
+      with hours_bar(args.hours * len(figure7.RUNS), 1, desc="learning (5 runs)") as bar:
         result = figure7.run(args.out, args.hours, args.seed, args.processes, progress=bar)
       print(figure7.table(result))
       print(f"wrote {args.out}/learning_curve.png and {args.out}/summary.json")
     elif args.command == "learn":
-      from tqdm import tqdm
       from keepaway_mj.experiments import learning
       if args.resume:
         config, out = None, args.resume
@@ -163,9 +172,7 @@ def main(argv=None) -> int:
             **task_overrides(args))
         config.check()
         out, hours = args.out, args.hours
-      with rerun_recording(args, "learn") as rec, tqdm(
-          total=hours, unit="sim h",
-          bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} sim h [{elapsed}<{remaining}]") as bar:
+      with rerun_recording(args, "learn") as rec, hours_bar(hours, 2) as bar:
         views = learning.rerun_views(rec, config or learning.config_from_checkpoint(
             learning.load_checkpoint(f"{out}/checkpoint.npz")), args.rerun_every) if rec else []
         result = learning.run(config, out, resume=bool(args.resume), progress=bar,

@@ -243,3 +243,15 @@ def test_figure7_writes_its_folder(tmp_path):
   assert set(result["benchmarks"]) == set(figure7.BENCHMARKS)
   assert (tmp_path / "learning_curve.png").read_bytes()[:4] == b"\x89PNG"
   assert json.loads((tmp_path / "summary.json").read_text())["hours_per_run"] == 0.03
+
+
+def test_hours_bar_stops_at_its_total():
+  # A run's last episode ends past the requested hours; the bar must not overshoot (tqdm warns).
+  import warnings
+  import train
+  with warnings.catch_warnings():
+    warnings.simplefilter("error")
+    with train.hours_bar(1.0, 2, disable=False, file=open("/dev/null", "w")) as bar:
+      bar.update(0.7)
+      bar.update(0.7)
+      assert bar.n == pytest.approx(1.0)

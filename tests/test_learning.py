@@ -247,11 +247,12 @@ def test_figure7_writes_its_folder(tmp_path):
 
 def test_hours_bar_stops_at_its_total():
   # A run's last episode ends past the requested hours; the bar must not overshoot (tqdm warns).
+  import io
   import warnings
   import train
   with warnings.catch_warnings():
     warnings.simplefilter("error")
-    with train.hours_bar(1.0, 2, disable=False, file=open("/dev/null", "w")) as bar:
+    with train.hours_bar(1.0, 2, file=io.StringIO()) as bar:
       bar.update(0.7)
       bar.update(0.7)
       assert bar.n == pytest.approx(1.0)

@@ -1,9 +1,10 @@
-"""Soccer-server constants: the one place a physics number is written.
+"""Soccer-server constants: the one place a physics or framework number is written.
 
 Server quantities are kept in the server's own units (metres, cycles of 100 ms,
-m/cycle, m/cycle²) so they can be checked against
-`reference/soccer-server-keepaway.md` line by line; `si_*` helpers convert
-them for MuJoCo, which works in seconds.
+m/cycle, m/cycle², degrees) so they can be checked against
+`reference/soccer-server-keepaway.md` line by line.  `damping` converts a decay into
+the MuJoCo joint damping that reproduces it; `keepaway_mj.field` writes it into the
+model and `keepaway_mj.constants` gathers the numbers the numba kernels take.
 """
 
 import dataclasses
@@ -11,14 +12,9 @@ import dataclasses
 
 @dataclasses.dataclass(frozen=True)
 class Timing:
-  """The server cycle and how MuJoCo integrates it."""
+  """The server cycle: one explicit-Euler MuJoCo step of 100 ms each."""
 
-  cycle_s: float = 0.1          # one server cycle, 100 ms
-  substeps: int = 10            # MuJoCo steps per cycle
-
-  @property
-  def timestep_s(self) -> float:
-    return self.cycle_s / self.substeps
+  cycle_s: float = 0.1
 
 
 @dataclasses.dataclass(frozen=True)
@@ -30,7 +26,7 @@ class Body:
   speed_max: float              # m/cycle
   accel_max: float              # m/cycle²
   rand: float                   # movement noise r: uniform ±r·|v| per component
-  mass: float                   # kg; only contacts feel it, damping is scaled by it
+  mass: float                   # kg; only the damping is scaled by it (contacts are off)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -46,7 +42,7 @@ class Kick:
 
 @dataclasses.dataclass(frozen=True)
 class Dash:
-  """The server's dash model (stamina is effectively off in keepaway)."""
+  """The server's dash model (stamina is effectively off in keepaway: effort stays 1)."""
 
   power_max: float = 100.0
   power_rate: float = 0.006             # m/cycle² per unit power
@@ -54,18 +50,28 @@ class Dash:
 
 @dataclasses.dataclass(frozen=True)
 class Turn:
-  """The server's turn model: turning is slowed by speed."""
+  """The server's turn and turn_neck."""
 
-  max_deg: float = 180.0                # a command of ±1 asks for ±180°
-  inertia_moment: float = 5.0           # actual = commanded / (1 + 5·|v|)
+  moment_max_deg: float = 180.0         # a command of ±1 asks for ±180°
+  inertia_moment: float = 5.0           # actual = (1 + u)·moment / (1 + 5·|v|)
+  neck_max_deg: float = 90.0            # the neck stays within ±90° of the body
+
+
+@dataclasses.dataclass(frozen=True)
+class Collision:
+  """The server's collision rule (since v7.09)."""
+
+  passes: int = 10                      # overlaps are split apart up to this many times
+  bounce: float = -0.1                  # a collided object's velocity is multiplied by this
 
 
 @dataclasses.dataclass(frozen=True)
 class Vision:
-  """The "limited" vision setting of the server."""
+  """The server's see messages ("limited" and "quantised")."""
 
   see_period_ms: int = 150
-  cone_deg: float = 90.0                # full width around the heading
+  see_phase_ms: int = 50                # agents' see clocks are offset in steps of 50 ms
+  cone_deg: float = 90.0                # full width around body + neck ("limited")
   visible_distance: float = 3.0         # always sensed within this range, m
   dist_log_step: float = 0.1            # ln(d) is rounded to this step ...
   dist_step: float = 0.1                # ... then d to this many metres
@@ -74,22 +80,26 @@ class Vision:
 
 @dataclasses.dataclass(frozen=True)
 class Coach:
-  """The keepaway referee and its start positions."""
+  """The keepaway referee (`KeepawayRef`) and its start positions, for a 20 m region.
+
+  On another region size the start geometry is scaled by region / 20 m.
+  """
 
   region: float = 20.0                  # side of the square region, m
   taken_cycles: int = 4                 # taker possession that ends an episode
   start_jitter: float = 3.0             # each player starts 0–3 m in from its corner
-  ball_inset: float = 4.0               # ball starts this far in from a keeper's corner
-  centre_jitter: float = 2.0            # extra keepers (K > 3) start within this of the centre
+  ball_inset: float = 4.0               # the ball starts this far in from the (−,−) corner
+  centre_jitter: float = 1.0            # a fourth or later keeper starts within ±1 m of the centre
 
 
 TIMING = Timing()
 BALL = Body(radius=0.085, decay=0.94, speed_max=2.7, accel_max=2.7, rand=0.05, mass=0.45)
-# speed_max is the 2001-era 1.0 m/cycle (1.2 in later servers); a full dash settles there.
+# speed_max is the 2001-era 1.0 m/cycle (1.2 in later servers); a full dash settles there anyway.
 PLAYER = Body(radius=0.3, decay=0.4, speed_max=1.0, accel_max=1.0, rand=0.1, mass=70.0)
 KICK = Kick()
 DASH = Dash()
 TURN = Turn()
+COLLISION = Collision()
 VISION = Vision()
 COACH = Coach()
 
@@ -98,57 +108,48 @@ TOUCH = PLAYER.radius + BALL.radius                       # 0.385 m: centres whe
 KICKABLE_RADIUS = TOUCH + KICK.kickable_margin            # 1.085 m, centre to centre
 KICK_ACCEL_FULL = KICK.power_max * KICK.power_rate        # 2.7 m/cycle at f = 1
 DASH_ACCEL_FULL = DASH.power_max * DASH.power_rate        # 0.6 m/cycle²
+PLAYER_TOP_SPEED = min(PLAYER.speed_max, DASH_ACCEL_FULL / (1.0 - PLAYER.decay))   # 1.0 m/cycle
 
 
 def damping(body: Body, timing: Timing = TIMING) -> float:
-  """Joint damping (N·s/m) that multiplies speed by `body.decay` per cycle.
+  """Joint damping (N·s/m) under which one Euler step of a cycle multiplies qvel by `body.decay`.
 
-  Under implicit damping one substep maps v to v·m/(m + dt·b); n substeps give
-  decay when b = m·(decay^(−1/n) − 1)/dt.
+  With `eulerdamp` disabled, MuJoCo's Euler step maps qvel to qvel·(1 − Δt·b/m), so
+  b = m·(1 − decay)/Δt.
   """
-  n, dt = timing.substeps, timing.timestep_s
-  return body.mass * (body.decay ** (-1.0 / n) - 1.0) / dt
-
-
-def dash_force(accel: float, body: Body = PLAYER, timing: Timing = TIMING) -> float:
-  """Constant force (N) that adds `accel` m/cycle to a resting body's speed in one cycle.
-
-  Under damping b a constant force F drives v toward F/b, so one cycle from rest
-  ends at (F/b)·(1 − decay); hence a full dash settles at accel/(1 − decay).
-  """
-  terminal_m_per_cycle = accel / (1.0 - body.decay)
-  return damping(body, timing) * terminal_m_per_cycle / timing.cycle_s
+  return body.mass * (1.0 - body.decay) / timing.cycle_s
 
 
 @dataclasses.dataclass(frozen=True)
 class Framework:
   """Numbers of the keepaway player framework's skills (reference, "Skills")."""
 
-  hold_distance: float = 0.875          # m from the body centre to the held ball
+  hold_distance: float = 0.875          # m from the predicted body position to the held ball (0.7 + radii)
+  taker_hold_distance: float = 0.595    # holdBall(0.3): the taker keeps the ball closer
+  hold_offset_deg: float = 45.0         # the held spot is offset this far from straight away
+  hold_turn_distance: float = 0.3       # ball this close to the spot: turn instead of kicking
   shield_range: float = 5.0             # shield when the nearest opponent is this close, m
-  shield_step_deg: float = 45.0         # the held ball moves round the body at most this per cycle
   pass_arrival_speed: float = 1.2       # m/cycle at the receiver
+  pass_full_power_fraction: float = 0.85   # kick at full power if the ball still leaves this fast
+  pass_power_margin: float = 1.05       # one kick may ask this much of the power available ...
+  pass_power_margin_pressed: float = 1.3   # ... or this much with an opponent close
+  pass_pressed_range: float = 2.0       # m: an opponent this close counts as pressing
   getopen_grid: int = 5                 # candidates per side
   getopen_span: float = 0.7             # of the region, centred
+  getopen_face_range: float = 1.5       # m: this close to the point, turn to face the ball
   pass_cone: float = 0.3                # perpendicular / along-line distance that blocks a pass
   hand2001_hold_range: float = 10.0     # no taker this close: hold
   hand2005_hold_range: float = 5.0
   hand2005_threshold: float = 90.0      # metres ×4 plus degrees
   hand2005_dist_weight: float = 4.0
-  confidence_decay: float = 0.95        # per cycle since an object was last seen
-  lost_confidence: float = 0.85        # below this an object counts as lost and is looked for
-  intercept_horizon: int = 60           # cycles of ball path predicted
+  confidence_cycles: float = 100.0      # confidence = 1 − age/100
+  lost_confidence: float = 0.9          # the ball counts as lost below this
+  move_angle_deg: float = 7.0           # moveToPos: dash if the target is this close to the body line
+  intercept_horizon: int = 30           # cycles an interception looks ahead
+  intercept_line_factor: float = 0.9    # × kickable radius: a point this close to the body line needs no turn
+  intercept_backward_range: float = 2.5  # m: dash backward to a point this close behind
+  hold_range_near: float = 10.0         # the body-line tolerance doubles beyond this distance ...
+  hold_range_far: float = 20.0          # ... and triples beyond this one
 
 
 FRAMEWORK = Framework()
-
-
-def substep_displacement(decay: float, timing: Timing = TIMING) -> float:
-  """Metres an object starting a cycle at 1 m/cycle moves in that cycle, under MuJoCo damping.
-
-  Implicit damping multiplies the speed by q = decay^(1/n) each substep before the
-  position moves, so the cycle covers (1/n)·Σ q^i, i = 1..n, of the starting speed.
-  """
-  n = timing.substeps
-  q = decay ** (1.0 / n)
-  return sum(q ** i for i in range(1, n + 1)) / n

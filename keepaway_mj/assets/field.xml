@@ -1,23 +1,21 @@
 <!--
-  The 3 vs. 2 keepaway field: a 20 m x 20 m region, three keepers, two takers and a ball.
+  The 3 vs. 2 keepaway field: a 20 m x 20 m region, 3 keepers,
+  2 takers and a ball.  Written by keepaway_mj/field.py from keepaway_mj/params.py;
+  do not edit by hand (python -m keepaway_mj.field rewrites assets/field.xml).
 
-  Loads on its own (python -m mujoco.viewer assets/field.xml).  keepaway_mj/field.py
-  rebuilds it for K keepers vs T takers on any region size, rewriting every physics
-  number from keepaway_mj/params.py; tests/test_field.py checks this file matches.
-
-  Motion is in the plane: players have slide x, slide y and hinge z (heading), the ball
-  slide x and slide y.  Joint damping under implicit integration multiplies speed by the
-  server's decay once per 100 ms cycle of 10 substeps.  Nothing touches the floor, so
-  there is no gravity, friction or rolling: contacts (frictionless, condim 1) only push
-  overlapping players and the ball apart, as the server does.
-
-  Each slide joint's ref equals its body's x or y, so qpos is the world position and the
-  model opens with the players at their corners.
+  Players have slide x, slide y, hinge z (heading) and a head with hinge z (neck,
+  relative to the body); the ball has slide x and slide y.  Every mass sits on its
+  body's vertical axis, so turning and sliding never push each other.  One Euler step of one
+  cycle with eulerdamp disabled, and slide damping m(1 - decay)/dt, give the server's
+  motion exactly.  Contacts are off: the task splits overlapping objects apart as the
+  server does.  Each slide joint's ref equals its body's x or y, so qpos is the world
+  position and the model opens with the players at their corners.
 -->
-<mujoco model="keepaway">
+<mujoco model="keepaway_3v2">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.01" integrator="implicitfast" gravity="0 0 0"/>
-  <size memory="1M"/>
+  <option timestep="0.1" integrator="Euler" gravity="0 0 0">
+    <flag contact="disable" eulerdamp="disable"/>
+  </option>
 
   <visual>
     <global offwidth="1280" offheight="720" elevation="-60" azimuth="90"/>
@@ -33,22 +31,19 @@
     <material name="taker" rgba="0.85 0.15 0.15 1"/>
     <material name="ball" rgba="0.95 0.95 0.95 1"/>
     <material name="nose" rgba="1 0.85 0.1 1"/>
-    <material name="hull" rgba="1 1 1 0.15"/>
+    <material name="eyes" rgba="0.1 0.1 0.1 1"/>
   </asset>
 
   <default>
-    <default class="visual">
-      <geom contype="0" conaffinity="0" density="0" group="1"/>
-    </default>
+    <geom contype="0" conaffinity="0"/>
     <default class="line">
-      <geom type="box" material="line" contype="0" conaffinity="0" density="0" group="1"/>
+      <geom type="box" material="line" density="0"/>
     </default>
     <default class="player">
-      <joint type="slide" damping="671.7075846965206" armature="0"/>
-      <!-- A vertical capsule whose axis starts at the ball's height, so the player
-           and the ball touch at 0.3 + 0.085 m centre to centre in the plane. -->
-      <geom type="capsule" fromto="0 0 0.085 0 0 1.5" size="0.3" condim="1" mass="70"
-            contype="1" conaffinity="1" material="hull" group="3"/>
+      <joint type="slide" damping="420"/>
+      <default class="angle">
+        <joint type="hinge" axis="0 0 1" damping="0"/>
+      </default>
     </default>
   </default>
 
@@ -56,58 +51,82 @@
     <light name="sun" pos="0 0 30" dir="0 0 -1" directional="true"/>
     <camera name="overhead" pos="0 0 32" xyaxes="1 0 0 0 1 0"/>
     <camera name="stand" pos="0 -24 18" xyaxes="1 0 0 0 0.6 0.8"/>
-    <geom name="floor" type="plane" size="15 15 0.1" material="grass" class="visual"/>
+    <geom name="floor" type="plane" size="15 15 0.1" material="grass"/>
     <geom name="line_north" class="line" pos="0 10 0.002" size="10.05 0.05 0.002"/>
     <geom name="line_south" class="line" pos="0 -10 0.002" size="10.05 0.05 0.002"/>
     <geom name="line_east" class="line" pos="10 0 0.002" size="0.05 10.05 0.002"/>
     <geom name="line_west" class="line" pos="-10 0 0.002" size="0.05 10.05 0.002"/>
 
     <body name="ball" pos="0 0 0.085">
-      <joint name="ball_x" type="slide" axis="1 0 0" damping="0.27930252344515405"/>
-      <joint name="ball_y" type="slide" axis="0 1 0" damping="0.27930252344515405"/>
-      <geom name="ball" type="sphere" size="0.085" mass="0.45" condim="1" material="ball"/>
+      <joint name="ball_x" type="slide" axis="1 0 0" damping="0.27"/>
+      <joint name="ball_y" type="slide" axis="0 1 0" damping="0.27"/>
+      <geom name="ball" type="sphere" size="0.085" mass="0.45" material="ball"/>
     </body>
 
     <body name="keeper_0" pos="-8.5 -8.5 0" childclass="player">
       <joint name="keeper_0_x" axis="1 0 0" ref="-8.5"/>
       <joint name="keeper_0_y" axis="0 1 0" ref="-8.5"/>
-      <joint name="keeper_0_heading" type="hinge" axis="0 0 1" damping="0"/>
-      <geom name="keeper_0_collision"/>
-      <geom name="keeper_0_body" class="visual" type="cylinder" size="0.3 0.6" pos="0 0 0.6" material="keeper"/>
-      <geom name="keeper_0_nose" class="visual" type="box" size="0.12 0.05 0.05" pos="0.3 0 1.1" material="nose"/>
+      <joint name="keeper_0_heading" class="angle"/>
+      <inertial pos="0 0 0" mass="69.5" diaginertia="1 1 1"/>
+      <geom name="keeper_0_body" type="cylinder" size="0.3 0.6" pos="0 0 0.6" material="keeper"/>
+      <geom name="keeper_0_nose" type="box" size="0.12 0.05 0.05" pos="0.3 0 1" material="nose"/>
+      <body name="keeper_0_head" pos="0 0 1.3">
+        <joint name="keeper_0_neck" class="angle"/>
+        <inertial pos="0 0 0" mass="0.5" diaginertia="0.01 0.01 0.01"/>
+        <geom name="keeper_0_eyes" type="box" size="0.1 0.18 0.04" pos="0.12 0 0" material="eyes"/>
+      </body>
     </body>
     <body name="keeper_1" pos="8.5 -8.5 0" childclass="player">
       <joint name="keeper_1_x" axis="1 0 0" ref="8.5"/>
       <joint name="keeper_1_y" axis="0 1 0" ref="-8.5"/>
-      <joint name="keeper_1_heading" type="hinge" axis="0 0 1" damping="0"/>
-      <geom name="keeper_1_collision"/>
-      <geom name="keeper_1_body" class="visual" type="cylinder" size="0.3 0.6" pos="0 0 0.6" material="keeper"/>
-      <geom name="keeper_1_nose" class="visual" type="box" size="0.12 0.05 0.05" pos="0.3 0 1.1" material="nose"/>
+      <joint name="keeper_1_heading" class="angle"/>
+      <inertial pos="0 0 0" mass="69.5" diaginertia="1 1 1"/>
+      <geom name="keeper_1_body" type="cylinder" size="0.3 0.6" pos="0 0 0.6" material="keeper"/>
+      <geom name="keeper_1_nose" type="box" size="0.12 0.05 0.05" pos="0.3 0 1" material="nose"/>
+      <body name="keeper_1_head" pos="0 0 1.3">
+        <joint name="keeper_1_neck" class="angle"/>
+        <inertial pos="0 0 0" mass="0.5" diaginertia="0.01 0.01 0.01"/>
+        <geom name="keeper_1_eyes" type="box" size="0.1 0.18 0.04" pos="0.12 0 0" material="eyes"/>
+      </body>
     </body>
     <body name="keeper_2" pos="8.5 8.5 0" childclass="player">
       <joint name="keeper_2_x" axis="1 0 0" ref="8.5"/>
       <joint name="keeper_2_y" axis="0 1 0" ref="8.5"/>
-      <joint name="keeper_2_heading" type="hinge" axis="0 0 1" damping="0"/>
-      <geom name="keeper_2_collision"/>
-      <geom name="keeper_2_body" class="visual" type="cylinder" size="0.3 0.6" pos="0 0 0.6" material="keeper"/>
-      <geom name="keeper_2_nose" class="visual" type="box" size="0.12 0.05 0.05" pos="0.3 0 1.1" material="nose"/>
+      <joint name="keeper_2_heading" class="angle"/>
+      <inertial pos="0 0 0" mass="69.5" diaginertia="1 1 1"/>
+      <geom name="keeper_2_body" type="cylinder" size="0.3 0.6" pos="0 0 0.6" material="keeper"/>
+      <geom name="keeper_2_nose" type="box" size="0.12 0.05 0.05" pos="0.3 0 1" material="nose"/>
+      <body name="keeper_2_head" pos="0 0 1.3">
+        <joint name="keeper_2_neck" class="angle"/>
+        <inertial pos="0 0 0" mass="0.5" diaginertia="0.01 0.01 0.01"/>
+        <geom name="keeper_2_eyes" type="box" size="0.1 0.18 0.04" pos="0.12 0 0" material="eyes"/>
+      </body>
     </body>
-
     <body name="taker_0" pos="-8.5 8.5 0" childclass="player">
       <joint name="taker_0_x" axis="1 0 0" ref="-8.5"/>
       <joint name="taker_0_y" axis="0 1 0" ref="8.5"/>
-      <joint name="taker_0_heading" type="hinge" axis="0 0 1" damping="0"/>
-      <geom name="taker_0_collision"/>
-      <geom name="taker_0_body" class="visual" type="cylinder" size="0.3 0.6" pos="0 0 0.6" material="taker"/>
-      <geom name="taker_0_nose" class="visual" type="box" size="0.12 0.05 0.05" pos="0.3 0 1.1" material="nose"/>
+      <joint name="taker_0_heading" class="angle"/>
+      <inertial pos="0 0 0" mass="69.5" diaginertia="1 1 1"/>
+      <geom name="taker_0_body" type="cylinder" size="0.3 0.6" pos="0 0 0.6" material="taker"/>
+      <geom name="taker_0_nose" type="box" size="0.12 0.05 0.05" pos="0.3 0 1" material="nose"/>
+      <body name="taker_0_head" pos="0 0 1.3">
+        <joint name="taker_0_neck" class="angle"/>
+        <inertial pos="0 0 0" mass="0.5" diaginertia="0.01 0.01 0.01"/>
+        <geom name="taker_0_eyes" type="box" size="0.1 0.18 0.04" pos="0.12 0 0" material="eyes"/>
+      </body>
     </body>
     <body name="taker_1" pos="-7.7 8.5 0" childclass="player">
       <joint name="taker_1_x" axis="1 0 0" ref="-7.7"/>
       <joint name="taker_1_y" axis="0 1 0" ref="8.5"/>
-      <joint name="taker_1_heading" type="hinge" axis="0 0 1" damping="0"/>
-      <geom name="taker_1_collision"/>
-      <geom name="taker_1_body" class="visual" type="cylinder" size="0.3 0.6" pos="0 0 0.6" material="taker"/>
-      <geom name="taker_1_nose" class="visual" type="box" size="0.12 0.05 0.05" pos="0.3 0 1.1" material="nose"/>
+      <joint name="taker_1_heading" class="angle"/>
+      <inertial pos="0 0 0" mass="69.5" diaginertia="1 1 1"/>
+      <geom name="taker_1_body" type="cylinder" size="0.3 0.6" pos="0 0 0.6" material="taker"/>
+      <geom name="taker_1_nose" type="box" size="0.12 0.05 0.05" pos="0.3 0 1" material="nose"/>
+      <body name="taker_1_head" pos="0 0 1.3">
+        <joint name="taker_1_neck" class="angle"/>
+        <inertial pos="0 0 0" mass="0.5" diaginertia="0.01 0.01 0.01"/>
+        <geom name="taker_1_eyes" type="box" size="0.1 0.18 0.04" pos="0.12 0 0" material="eyes"/>
+      </body>
     </body>
   </worldbody>
 </mujoco>

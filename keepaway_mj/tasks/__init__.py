@@ -1,5 +1,5 @@
 """The dm_control keepaway task: `load(name, **overrides)` returns a `dm_env.Environment`."""
 
-from keepaway_mj.tasks.keepaway import DEFAULTS, END_REASONS, TASKS, Environment, Keepaway, load
+from keepaway_mj.tasks.keepaway import DEFAULTS, TASKS, Environment, Keepaway, load, no_op
 
-__all__ = ["DEFAULTS", "END_REASONS", "TASKS", "Environment", "Keepaway", "load"]
+__all__ = ["DEFAULTS", "TASKS", "Environment", "Keepaway", "load", "no_op"]

@@ -1,124 +1,158 @@
-"""The server's commands: dash, kick, turn, speed caps and movement noise.
+"""The server's cycle: one body command per player, turn_neck, motion, noise and collisions.
 
-One numba kernel applies a whole cycle's commands straight to MuJoCo's state
-arrays, because this runs every cycle and numpy's per-call cost on 6 objects
-would exceed the physics itself.  In the server's order: the kick's acceleration
-(clipped to accel_max) is added to the ball, speeds are clipped to speed_max,
-movement noise is added, and MuJoCo then moves and decays everything.
+Two numba kernels act straight on MuJoCo's state arrays, because this runs every
+cycle and numpy's per-call cost on a handful of objects would exceed the physics.
 
-A kick and a turn act at once, as in the server.  A dash is a constant force over
-the cycle, so joint damping carries the player toward the server's terminal speed
-and a full dash gives v ← 0.4·v + 0.6 m/cycle, cycle for cycle.
+`apply_commands` runs before the MuJoCo step, in the server's order: turns and neck
+turns act at once; kicks (summed over players) and dashes become accelerations,
+which are clipped to accel_max and added to the stored velocity; a speed that was
+accelerated is clipped to speed_max; movement noise is added.  It then writes qvel
+so that the one Euler step moves each object by exactly that velocity and leaves
+it multiplied by the decay.  `collide` runs after the step: the server's
+split-apart rule, then a velocity × −0.1 for every object that collided.
+
+MuJoCo's qvel therefore holds, between cycles, the velocity *before* this cycle's
+decay (m/s); the server's stored velocity is decay · qvel · Δt.
 """
 
 import math
-from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
-from keepaway_mj import params, server
+from keepaway_mj import server
 from keepaway_mj.server import clip_norm, wrap_angle
 
-
-class Constants(NamedTuple):
-  """Server numbers the kernel needs, in m, m/cycle and radians."""
-
-  cycle_s: float
-  kickable_radius: float
-  touch: float                  # centre distance of a touching player and ball
-  kickable_margin: float
-  kick_dir_weight: float
-  kick_dist_weight: float
-  kick_accel_full: float        # m/cycle² of a full-power kick at f = 1
-  dash_force_full: float        # N of a full-power dash
-  turn_full: float              # radians of a ±1 turn command
-  turn_inertia: float
-  ball_accel_max: float
-  ball_speed_max: float
-  player_speed_max: float
-  ball_rand: float
-  player_rand: float
-
-
-CONSTANTS = Constants(
-    cycle_s=params.TIMING.cycle_s,
-    kickable_radius=params.KICKABLE_RADIUS,
-    touch=params.TOUCH,
-    kickable_margin=params.KICK.kickable_margin,
-    kick_dir_weight=params.KICK.dir_weight,
-    kick_dist_weight=params.KICK.dist_weight,
-    kick_accel_full=params.KICK_ACCEL_FULL,
-    dash_force_full=params.dash_force(params.DASH_ACCEL_FULL),
-    turn_full=math.radians(params.TURN.max_deg),
-    turn_inertia=params.TURN.inertia_moment,
-    ball_accel_max=params.BALL.accel_max,
-    ball_speed_max=params.BALL.speed_max,
-    player_speed_max=params.PLAYER.speed_max,
-    ball_rand=params.BALL.rand,
-    player_rand=params.PLAYER.rand,
-)
+NONE, DASH, TURN, KICK = 0, 1, 2, 3
+COMMANDS = ("none", "dash", "turn", "kick")
 
 
 @njit(cache=True)
-def kick_effectiveness(distance, angle, c):
-  """The server's kick factor f in [0.5, 1] for a ball `distance` m away, `angle` rad off the heading."""
-  return server.kick_effectiveness(distance, angle, c.touch, c.kickable_margin,
-                                   c.kick_dir_weight, c.kick_dist_weight)
-
-
-@njit(cache=True)
-def _noisy(vx, vy, rand, u):
+def _noisy(vx, vy, rand, u0, u1):
   """Adds the server's movement noise: a uniform draw in ±rand·|v| per component."""
   amplitude = rand * math.sqrt(vx * vx + vy * vy)
-  return vx + (2.0 * u[0] - 1.0) * amplitude, vy + (2.0 * u[1] - 1.0) * amplitude
+  return vx + (2.0 * u0 - 1.0) * amplitude, vy + (2.0 * u1 - 1.0) * amplitude
 
 
 @njit(cache=True)
-def apply_commands(action, qpos, qvel, qfrc, xy_qpos, xy_dof, heading_qpos, heading_dof,
-                   noise, c):
-  """Applies one cycle of commands to MuJoCo's state in place.
+def _accelerate(vx, vy, ax, ay, accel_max, speed_max):
+  """Clips the acceleration, adds it and, if there was one, clips the speed (server order)."""
+  if ax == 0.0 and ay == 0.0:
+    return vx, vy
+  ax, ay = clip_norm(ax, ay, accel_max)
+  return clip_norm(vx + ax, vy + ay, speed_max)
+
+
+@njit(cache=True)
+def apply_commands(command, power, direction, neck_moment, qpos, qvel, xy_qpos, xy_dof,
+                   heading_qpos, neck_qpos, noise, c):
+  """Applies one cycle's commands to MuJoCo's state in place, ready for one Euler step.
 
   Args:
-    action: (players, 5) rows of [dash_x, dash_y, kick_x, kick_y, turn] in [-1, 1].
-    qpos, qvel, qfrc: MuJoCo's qpos, qvel and qfrc_applied (velocities in m/s).
+    command: (players,) ints: 0 none, 1 dash, 2 turn, 3 kick.
+    power, direction, neck_moment: (players,) in [-1, 1] (×100 power, ×180°).
+    qpos, qvel: MuJoCo's arrays (qvel in m/s, holding last cycle's pre-decay velocity).
     xy_qpos, xy_dof: (1 + players, 2) indices of each object's x and y joints.
-    heading_qpos, heading_dof: (players,) indices of each player's heading joint.
-    noise: (1 + players, 2) uniform draws in [0, 1), or an empty array for no noise.
-    c: `Constants`.
+    heading_qpos, neck_qpos: (players,) indices of each player's heading and neck joints.
+    noise: (3·players + 2,) uniform draws in [0, 1): movement noise for every object,
+      then each player's turn noise; or an empty array for no noise.
+    c: `constants.Constants`.
   """
-  players = action.shape[0]
+  players = command.shape[0]
+  noisy = noise.shape[0] > 0
+  dt = c.cycle_s
   bx, by = qpos[xy_qpos[0, 0]], qpos[xy_qpos[0, 1]]
   ax, ay = 0.0, 0.0
   for i in range(players):
-    kx, ky = clip_norm(action[i, 2], action[i, 3], 1.0)
-    dx, dy = bx - qpos[xy_qpos[i + 1, 0]], by - qpos[xy_qpos[i + 1, 1]]
-    distance = math.sqrt(dx * dx + dy * dy)
-    if (kx != 0.0 or ky != 0.0) and distance <= c.kickable_radius:
-      angle = wrap_angle(math.atan2(dy, dx) - qpos[heading_qpos[i]])
-      gain = c.kick_accel_full * kick_effectiveness(distance, angle, c)
-      ax += kx * gain
-      ay += ky * gain
-  # Kicks from several players add up before the cap, as in the server.
-  ax, ay = clip_norm(ax, ay, c.ball_accel_max)
-  vx = qvel[xy_dof[0, 0]] * c.cycle_s + ax
-  vy = qvel[xy_dof[0, 1]] * c.cycle_s + ay
-  vx, vy = clip_norm(vx, vy, c.ball_speed_max)
-  if noise.shape[0] > 0:
-    vx, vy = _noisy(vx, vy, c.ball_rand, noise[0])
-  qvel[xy_dof[0, 0]] = vx / c.cycle_s
-  qvel[xy_dof[0, 1]] = vy / c.cycle_s
-  for i in range(players):
-    vx, vy = qvel[xy_dof[i + 1, 0]] * c.cycle_s, qvel[xy_dof[i + 1, 1]] * c.cycle_s
-    speed = math.sqrt(vx * vx + vy * vy)
-    turn = action[i, 4] * c.turn_full / (1.0 + c.turn_inertia * speed)
-    qpos[heading_qpos[i]] = wrap_angle(qpos[heading_qpos[i]] + turn)
-    qvel[heading_dof[i]] = 0.0
-    vx, vy = clip_norm(vx, vy, c.player_speed_max)
-    if noise.shape[0] > 0:
-      vx, vy = _noisy(vx, vy, c.player_rand, noise[i + 1])
-    qvel[xy_dof[i + 1, 0]] = vx / c.cycle_s
-    qvel[xy_dof[i + 1, 1]] = vy / c.cycle_s
-    dash_x, dash_y = clip_norm(action[i, 0], action[i, 1], 1.0)
-    qfrc[xy_dof[i + 1, 0]] = dash_x * c.dash_force_full
-    qfrc[xy_dof[i + 1, 1]] = dash_y * c.dash_force_full
+    h = qpos[heading_qpos[i]]
+    vx = qvel[xy_dof[i + 1, 0]] * dt * c.player_decay
+    vy = qvel[xy_dof[i + 1, 1]] * dt * c.player_decay
+    dvx, dvy = 0.0, 0.0
+    if command[i] == TURN:
+      u = 2.0 * noise[2 * (players + 1) + i] - 1.0 if noisy else 0.0
+      moment = (1.0 + c.player_rand * u) * direction[i] * c.turn_full
+      h = wrap_angle(h + moment / (1.0 + c.turn_inertia * math.sqrt(vx * vx + vy * vy)))
+      qpos[heading_qpos[i]] = h
+    elif command[i] == DASH:
+      a = power[i] * c.dash_accel_full
+      dvx, dvy = a * math.cos(h), a * math.sin(h)
+    elif command[i] == KICK and power[i] != 0.0:
+      dx, dy = bx - qpos[xy_qpos[i + 1, 0]], by - qpos[xy_qpos[i + 1, 1]]
+      distance = math.sqrt(dx * dx + dy * dy)
+      if distance <= c.kickable_radius:    # out of reach, a kick does nothing
+        f = server.kick_effectiveness(distance, wrap_angle(math.atan2(dy, dx) - h), c.touch,
+                                      c.kickable_margin, c.kick_dir_weight, c.kick_dist_weight)
+        a = power[i] * c.kick_accel_full * f
+        angle = h + direction[i] * c.turn_full
+        ax += a * math.cos(angle)
+        ay += a * math.sin(angle)
+    # turn_neck goes with any body command; the neck stays within ±90° of the body.
+    neck = qpos[neck_qpos[i]] + neck_moment[i] * c.turn_full
+    qpos[neck_qpos[i]] = max(-c.neck_max, min(c.neck_max, neck))
+    vx, vy = _accelerate(vx, vy, dvx, dvy, c.player_accel_max, c.player_speed_max)
+    if noisy:
+      vx, vy = _noisy(vx, vy, c.player_rand, noise[2 * i + 2], noise[2 * i + 3])
+    # The step multiplies qvel by the decay before it moves the position, so divide it out.
+    qvel[xy_dof[i + 1, 0]] = vx / (dt * c.player_decay)
+    qvel[xy_dof[i + 1, 1]] = vy / (dt * c.player_decay)
+  # Kicks from several players add up before the clip, as in the server.
+  vx = qvel[xy_dof[0, 0]] * dt * c.ball_decay
+  vy = qvel[xy_dof[0, 1]] * dt * c.ball_decay
+  vx, vy = _accelerate(vx, vy, ax, ay, c.ball_accel_max, c.ball_speed_max)
+  if noisy:
+    vx, vy = _noisy(vx, vy, c.ball_rand, noise[0], noise[1])
+  qvel[xy_dof[0, 0]] = vx / (dt * c.ball_decay)
+  qvel[xy_dof[0, 1]] = vy / (dt * c.ball_decay)
+
+
+@njit(cache=True)
+def collide(qpos, qvel, xy_qpos, xy_dof, c):
+  """The server's collisions on the moved objects, in place; returns how many objects collided.
+
+  Every overlapping ball–player and player–player pair is split apart along the line
+  of centres to (r_a + r_b)/2 on each side of its midpoint; an object in several
+  pairs moves to the mean of its split positions.  This repeats until nothing
+  overlaps, at most `collision_passes` times.  Then every object that collided has
+  its velocity multiplied by `collision_bounce`.
+  """
+  n = xy_qpos.shape[0]
+  x, y = np.empty(n), np.empty(n)
+  for k in range(n):
+    x[k], y[k] = qpos[xy_qpos[k, 0]], qpos[xy_qpos[k, 1]]
+  collided = np.zeros(n, np.bool_)
+  sx, sy, count = np.zeros(n), np.zeros(n), np.zeros(n)
+  for _ in range(c.collision_passes):
+    sx[:], sy[:], count[:] = 0.0, 0.0, 0.0
+    overlap = False
+    for a in range(n):
+      ra = c.ball_radius if a == 0 else c.player_radius
+      for b in range(max(a + 1, 1), n):
+        reach = ra + c.player_radius
+        dx, dy = x[b] - x[a], y[b] - y[a]
+        d2 = dx * dx + dy * dy
+        if d2 >= reach * reach:
+          continue
+        overlap = True
+        collided[a], collided[b] = True, True
+        d = math.sqrt(d2)
+        ux, uy = (dx / d, dy / d) if d > 0.0 else (1.0, 0.0)
+        mx, my = 0.5 * (x[a] + x[b]), 0.5 * (y[a] + y[b])
+        sx[a] += mx - ux * reach / 2
+        sy[a] += my - uy * reach / 2
+        sx[b] += mx + ux * reach / 2
+        sy[b] += my + uy * reach / 2
+        count[a] += 1.0
+        count[b] += 1.0
+    if not overlap:
+      break
+    for k in range(n):
+      if count[k] > 0.0:
+        x[k], y[k] = sx[k] / count[k], sy[k] / count[k]
+  hits = 0
+  for k in range(n):
+    if collided[k]:
+      hits += 1
+      qpos[xy_qpos[k, 0]], qpos[xy_qpos[k, 1]] = x[k], y[k]
+      qvel[xy_dof[k, 0]] *= c.collision_bounce
+      qvel[xy_dof[k, 1]] *= c.collision_bounce
+  return hits

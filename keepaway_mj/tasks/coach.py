@@ -1,4 +1,4 @@
-"""The omniscient coach: start positions and the keepaway referee."""
+"""The omniscient coach: the start of an episode and the keepaway referee (`KeepawayRef`)."""
 
 import numpy as np
 from numba import njit
@@ -6,55 +6,53 @@ from numba import njit
 from keepaway_mj import params
 
 COACH = params.COACH
-# Unit vectors from the centre to the four corners, counter-clockwise from (-,-).
-CORNERS = np.array([(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)])
+# Unit vectors from the centre to the corners the keepers rotate through, then the takers'.
+KEEPER_CORNERS = np.array([(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0)])
+TAKER_CORNER = np.array((-1.0, 1.0))
 
 
 class CornerStart:
-  """The framework's reset: takers in one corner, one keeper in each other corner.
+  """The referee's reset, scaled by region / 20 m.
 
-  Each player starts 0–3 m in from its corner along both axes; keepers beyond the
-  third start near the centre.  The ball starts at rest 4 m in (along both axes)
-  from a randomly chosen corner keeper's corner.  Everyone faces the centre.
+  Keepers take the corners (−,−), (+,−), (+,+) in turn from a random first corner,
+  each 0–3 m inward along both axes; a keeper whose turn falls past the third corner
+  starts within ±1 m of the centre.  Every taker starts 0–3 m in from (−,+).  The
+  ball starts at rest 4 m in from (−,−) along both axes.  Players keep the headings
+  and necks they had: the coach only places them.
   """
 
   def __init__(self, keepers: int, takers: int, region: float):
     self.keepers, self.takers, self.half = keepers, takers, region / 2
+    self.scale = region / COACH.region
 
-  def __call__(self, rng: np.random.Generator):
-    """Returns positions (1 + players, 2) and headings (players,)."""
-    corners = rng.permutation(4)
-    taker_corner, keeper_corners = corners[0], corners[1:]
-    n_corner_keepers = min(self.keepers, 3)
-    keeper_corner = np.full(self.keepers, -1)
-    keeper_corner[:n_corner_keepers] = keeper_corners[:n_corner_keepers]
-    players = np.empty((self.keepers + self.takers, 2))
-    for i, corner in enumerate(keeper_corner):
-      if corner >= 0:
-        players[i] = self._inward(corner, rng.uniform(0.0, COACH.start_jitter, 2))
+  def __call__(self, rng: np.random.Generator) -> np.ndarray:
+    """Returns the positions (1 + players, 2) of the ball and every player."""
+    positions = np.empty((1 + self.keepers + self.takers, 2))
+    positions[0] = KEEPER_CORNERS[0] * (self.half - COACH.ball_inset * self.scale)
+    turn = int(rng.integers(self.keepers))
+    for i in range(self.keepers):
+      if turn < len(KEEPER_CORNERS):
+        positions[1 + i] = self._inward(KEEPER_CORNERS[turn], rng)
       else:
-        players[i] = rng.uniform(-COACH.centre_jitter, COACH.centre_jitter, 2)
+        positions[1 + i] = rng.uniform(-1.0, 1.0, 2) * COACH.centre_jitter * self.scale
+      turn = (turn + 1) % self.keepers
     for j in range(self.takers):
-      players[self.keepers + j] = self._inward(
-          taker_corner, rng.uniform(0.0, COACH.start_jitter, 2))
-    ball_keeper = rng.integers(n_corner_keepers)
-    ball = self._inward(keeper_corner[ball_keeper], np.full(2, COACH.ball_inset))
-    headings = np.arctan2(-players[:, 1], -players[:, 0])
-    return np.vstack([ball, players]), headings
+      positions[1 + self.keepers + j] = self._inward(TAKER_CORNER, rng)
+    return positions
 
-  def _inward(self, corner, inset):
-    """The point `inset` metres in from `corner` along each axis."""
-    return CORNERS[corner] * (self.half - inset)
+  def _inward(self, corner, rng):
+    """A point 0–3 m (scaled) in from `corner` along each axis."""
+    return corner * (self.half - rng.uniform(0.0, COACH.start_jitter * self.scale, 2))
 
 
 @njit(cache=True)
 def teams_in_range(positions, keepers, radius):
-  """(any keeper, any taker) within `radius` of the ball, from (1 + players, 2) positions."""
+  """(any keeper, any taker) strictly within `radius` of the ball, from (1 + players, 2) positions."""
   keeper_near, taker_near = False, False
   r2 = radius * radius
   for i in range(1, positions.shape[0]):
     dx, dy = positions[i, 0] - positions[0, 0], positions[i, 1] - positions[0, 1]
-    if dx * dx + dy * dy <= r2:
+    if dx * dx + dy * dy < r2:
       if i <= keepers:
         keeper_near = True
       else:
@@ -65,9 +63,11 @@ def teams_in_range(positions, keepers, radius):
 class Referee:
   """The keepaway referee: ends an episode when the ball is out or taken.
 
-  The taken counter rises in any cycle in which a taker is within the kickable
-  radius of the ball, resets only in a cycle in which a keeper and no taker is,
-  and holds when nobody is.  It ends the episode on reaching 4.
+  Each cycle, after everything has moved: the ball out of the region ends the
+  episode; else a taken counter that has reached 4 ends it; else the counter rises if
+  any taker is within the kickable radius of the ball, resets to 0 if only keepers
+  are, and holds if nobody is.  So a taken episode ends in the cycle after the
+  counter reaches 4, as in `KeepawayRef::analyse`.
   """
 
   def __init__(self, keepers: int, region: float):
@@ -78,13 +78,15 @@ class Referee:
     self.taken_counter = 0
 
   def __call__(self, positions: np.ndarray):
-    """Updates the counter from (1 + players, 2) positions; returns "out", "taken" or None."""
+    """Judges this cycle from (1 + players, 2) positions; returns "out", "taken" or None."""
     ball = positions[0]
     if abs(ball[0]) >= self.half or abs(ball[1]) >= self.half:
       return "out"
+    if self.taken_counter >= COACH.taken_cycles:
+      return "taken"
     keeper_near, taker_near = teams_in_range(positions, self.keepers, params.KICKABLE_RADIUS)
     if taker_near:
       self.taken_counter += 1
     elif keeper_near:
       self.taken_counter = 0
-    return "taken" if self.taken_counter >= COACH.taken_cycles else None
+    return None

@@ -6,8 +6,10 @@ any observable, and the 1000×-real-time target leaves ≈ 100 µs per cycle for
 physics, vision and the players together.
 """
 
+import collections
 import math
 import numbers
+from collections.abc import Mapping
 
 import numpy as np
 from dm_control.rl import control
@@ -19,41 +21,47 @@ from keepaway_mj.tasks.coach import CornerStart, Referee
 from keepaway_mj.tasks.physics import Physics
 from keepaway_mj.tasks.vision import VISIONS, observation_spec
 
-ACTION_FIELDS = ("dash_x", "dash_y", "kick_x", "kick_y", "turn")
-END_REASONS = ("taken", "out", "time")
-_NO_NOISE = np.empty((0, 2))
+ACTION_FIELDS = ("command", "power", "direction", "neck")
+_NO_NOISE = np.empty(0)
 
 DEFAULTS = dict(keepers=3, takers=2, region=params.COACH.region, vision="full",
                 noise=True, seed=None, time_limit=math.inf)
 TASKS = {
     "keepaway_3v2": {},
     "keepaway_3v2_limited": {"vision": "limited"},
+    "keepaway_3v2_quantised": {"vision": "quantised"},
     "keepaway_4v3": {"keepers": 4, "takers": 3, "region": 25.0},
+    "keepaway_5v4": {"keepers": 5, "takers": 4, "region": 30.0},
 }
 
 
 @njit(cache=True)
-def _within_unit(a):
-  """Whether every entry is in [-1, 1] (False for NaN)."""
-  for x in a.flat:
-    if not abs(x) <= 1.0:
-      return False
-  return True
+def _first_bad(a, low, high):
+  """Index of the first entry outside [low, high] (or NaN), or −1."""
+  for i in range(a.shape[0]):
+    if not low <= a[i] <= high:
+      return i
+  return -1
 
 
 class Keepaway(control.Task):
-  """K keepers hold the ball in a square region against T takers.
+  """K keepers hold the ball in a square region against T takers, under the server's rules.
 
-  Actions are one [dash_x, dash_y, kick_x, kick_y, turn] row per player, keepers
-  first, in the world frame and in [-1, 1]; see `parse_action`.  Rewards are one
-  value per player: −1 for keepers and +1 for takers on the step that ends an
-  episode by "taken" or "out", 0 otherwise (a time-limit end is a truncation, not
-  a loss, so it pays 0).
+  Action: a dict of (players,) arrays, keepers first, then takers (see `parse_action`):
+    command    ints: 0 none, 1 dash, 2 turn, 3 kick; one body command a cycle.
+    power      in [-1, 1]: dash or kick power ×100; a negative dash runs backward, a
+               negative kick kicks opposite to `direction`.
+    direction  in [-1, 1], ×180°: the turn moment, or the kick direction off the body.
+    neck       in [-1, 1], ×180°: the turn_neck moment, with any body command.
+  Rewards are one value per player: −1 for keepers and +1 for takers on the step that
+  ends an episode by "taken" or "out", 0 otherwise (a time-limit end is a truncation,
+  not a loss, so it pays 0).
   """
 
   def __init__(self, keepers, takers, region, vision, noise, seed, time_limit):
     self.config = dict(keepers=keepers, takers=takers, region=float(region), vision=vision,
-                       noise=noise, seed=seed, time_limit=float(time_limit))
+                       noise=noise, seed=seed,
+                       time_limit=None if math.isinf(time_limit) else float(time_limit))
     self.keepers, self.takers = keepers, takers
     self.players = keepers + takers
     self.noise = noise
@@ -66,53 +74,93 @@ class Keepaway(control.Task):
     self.cycle = 0
     self.end_reason = None
     self._observation = None
+    # dm_control resets qpos to the model's at every reset; these carry the players'
+    # headings and necks over, as the server does.  Before the first episode keepers
+    # face +x and takers −x, as the server sets the two sides up.
+    self._headings = np.r_[np.zeros(keepers), np.full(takers, np.pi)]
+    self._necks = np.zeros(self.players)
 
   def initialize_episode(self, physics):
-    """The coach's reset: players in their corners, the ball at rest near a keeper."""
-    positions, headings = self.start(self.random)
-    velocities = np.zeros_like(positions)
+    """The coach's reset: players in their corners, the ball at rest 4 m in from (−,−).
+
+    Headings and necks carry over from the last episode, as in the server.
+    """
+    positions = self.start(self.random)
     physics.set_positions(positions)
-    physics.set_velocities(velocities)
-    physics.set_headings(headings)
-    physics.set_dash_forces(np.zeros((self.players, 2)))
+    physics.set_velocities(np.zeros_like(positions))
+    physics.set_headings(self._headings)
+    physics.set_necks(self._necks)
     self.referee.reset()
     self.cycle = 0
     self.end_reason = None
-    self._observation = self._vision.reset(self.random, positions, velocities, headings)
+    pos, vel, heading, neck = physics.state()
+    self._observation = self._vision.reset(self.random, pos, vel, heading, neck)
 
-  def parse_action(self, action) -> np.ndarray:
-    """Returns `action` as a (players, 5) float array, or raises ValueError saying why."""
-    try:
-      a = np.asarray(action, dtype=np.float64)
-    except (TypeError, ValueError) as e:
-      raise ValueError(f"action must be numeric, one row of {list(ACTION_FIELDS)} per "
-                       f"player: {e}") from None
-    if a.shape != (self.players, 5):
-      raise ValueError(
-          f"action must have shape ({self.players}, 5): one {list(ACTION_FIELDS)} row per "
-          f"player, keepers first, then takers; got shape {a.shape}")
-    # One pass catches NaN, inf and out-of-range values; explain only on failure.
-    if not _within_unit(a):
-      player, column = np.argwhere(~(np.abs(a) <= 1.0))[0]
-      kind = "finite" if not np.isfinite(a[player, column]) else "in [-1, 1]"
-      raise ValueError(f"action[{player}] ({physics_name(self, player)}) "
-                       f"{ACTION_FIELDS[column]} must be {kind}, got {a[player, column]!r}")
-    return a
+  def _name(self, player: int) -> str:
+    return f"keeper_{player}" if player < self.keepers else f"taker_{player - self.keepers}"
+
+  def parse_action(self, action):
+    """Returns the checked (command, power, direction, neck) arrays, or raises ValueError.
+
+    The error names the player and the field; nothing is changed before the check.
+    """
+    if not isinstance(action, Mapping):
+      raise ValueError(f"an action must be a dict with keys {list(ACTION_FIELDS)}, one (players,) "
+                       f"array each; got {type(action).__name__}")
+    if len(action) != 4 or any(k not in action for k in ACTION_FIELDS):
+      unknown = sorted(map(str, set(action) - set(ACTION_FIELDS)))
+      missing = [k for k in ACTION_FIELDS if k not in action]
+      raise ValueError(f"action keys must be {list(ACTION_FIELDS)}; "
+                       + (f"missing {missing}" if missing else "")
+                       + ("; " if missing and unknown else "")
+                       + (f"unknown {unknown}" if unknown else ""))
+    arrays = []
+    for key in ACTION_FIELDS:
+      try:
+        a = np.asarray(action[key])
+      except Exception as e:      # ragged lists and the like
+        raise ValueError(f"action[{key!r}] is not an array: {e}") from None
+      if a.shape != (self.players,):
+        raise ValueError(f"action[{key!r}] must have shape ({self.players},): one entry per "
+                         f"player, keepers first, then takers; got shape {a.shape}")
+      kind = a.dtype.kind
+      if key == "command":
+        if kind not in "iu":
+          raise ValueError(f"action['command'] must hold integers 0 (none), 1 (dash), 2 (turn) "
+                           f"or 3 (kick); got dtype {a.dtype}")
+        a = a.astype(np.int64, copy=False)
+        bad = _first_bad(a, 0, 3)
+        if bad >= 0:
+          raise ValueError(f"action['command'][{bad}] ({self._name(bad)}) must be 0 (none), "
+                           f"1 (dash), 2 (turn) or 3 (kick), got {a[bad]!r}")
+      else:
+        if kind not in "iuf":
+          raise ValueError(f"action[{key!r}] must hold real numbers in [-1, 1]; got dtype "
+                           f"{a.dtype}")
+        a = a.astype(np.float64, copy=False)
+        bad = _first_bad(a, -1.0, 1.0)
+        if bad >= 0:
+          what = "finite" if not np.isfinite(a[bad]) else "in [-1, 1]"
+          raise ValueError(f"action[{key!r}][{bad}] ({self._name(bad)}) must be {what}, "
+                           f"got {a[bad]!r}")
+      arrays.append(a)
+    return arrays
 
   def before_step(self, action, physics):
-    """Applies the players' commands, the speed caps and the movement noise."""
-    action = self.parse_action(action)   # before any draw, so a bad action changes nothing
-    noise = self.random.random((self.players + 1, 2)) if self.noise else _NO_NOISE
-    physics.apply_commands(action, noise)
+    """Applies the players' commands, the speed caps and the movement and turn noise."""
+    command, power, direction, neck = self.parse_action(action)   # before any draw
+    noise = self.random.random(3 * self.players + 2) if self.noise else _NO_NOISE
+    physics.apply_commands(command, power, direction, neck, noise)
 
   def after_step(self, physics):
-    """Runs the referee and the players' vision on the new state."""
+    """Runs the referee and the players' vision on the moved, collided state."""
     self.cycle += 1
-    pos, vel, heading = physics.state()
+    pos, vel, heading, neck = physics.state()
+    self._headings[:], self._necks[:] = heading, neck
     self.end_reason = self.referee(pos)
     if self.end_reason is None and self.cycle >= self.time_limit_cycles:
       self.end_reason = "time"
-    self._observation = self._vision.observe(self.cycle, pos, vel, heading)
+    self._observation = self._vision.observe(self.cycle, pos, vel, heading, neck)
 
   def get_observation(self, physics):
     return self._observation
@@ -131,7 +179,13 @@ class Keepaway(control.Task):
     return 1.0 if self.end_reason == "time" else 0.0
 
   def action_spec(self, physics):
-    return specs.BoundedArray((self.players, 5), np.float64, -1.0, 1.0, name="action")
+    n = self.players
+    return collections.OrderedDict([
+        ("command", specs.BoundedArray((n,), np.int64, 0, 3, name="command")),
+        ("power", specs.BoundedArray((n,), np.float64, -1.0, 1.0, name="power")),
+        ("direction", specs.BoundedArray((n,), np.float64, -1.0, 1.0, name="direction")),
+        ("neck", specs.BoundedArray((n,), np.float64, -1.0, 1.0, name="neck")),
+    ])
 
   def observation_spec(self, physics):
     return observation_spec(self.players)
@@ -140,9 +194,10 @@ class Keepaway(control.Task):
     return specs.Array((self.players,), np.float64, name="reward")
 
 
-def physics_name(task: Keepaway, player: int) -> str:
-  """The body name of player index `player`."""
-  return f"keeper_{player}" if player < task.keepers else f"taker_{player - task.keepers}"
+def no_op(players: int) -> dict:
+  """An action in which nobody does anything."""
+  return {"command": np.zeros(players, np.int64), "power": np.zeros(players),
+          "direction": np.zeros(players), "neck": np.zeros(players)}
 
 
 class Environment(control.Environment):
@@ -161,7 +216,7 @@ class Environment(control.Environment):
 def _check_config(config) -> None:
   """Raises ValueError naming the first bad override."""
   field.check_size(config["keepers"], config["takers"], config["region"])
-  if config["vision"] not in VISIONS:
+  if not isinstance(config["vision"], str) or config["vision"] not in VISIONS:
     raise ValueError(f"vision must be one of {sorted(VISIONS)}, got {config['vision']!r}")
   if not isinstance(config["noise"], (bool, np.bool_)):
     raise ValueError(f"noise must be True or False, got {config['noise']!r}")
@@ -180,7 +235,8 @@ def load(name: str = "keepaway_3v2", **overrides) -> Environment:
 
   Args:
     name: one of `TASKS`.
-    **overrides: any of keepers, takers, region (m), vision ("full" or "limited"),
+    **overrides: any of keepers, takers, region (m), vision ("full", "limited" or
+      "quantised"),
       noise (bool), seed (int or None), time_limit (s, default unlimited).
 
   Raises:
@@ -196,8 +252,11 @@ def load(name: str = "keepaway_3v2", **overrides) -> Environment:
   _check_config(config)
   config["keepers"], config["takers"] = int(config["keepers"]), int(config["takers"])
   config["noise"] = bool(config["noise"])
+  config["region"] = float(config["region"])
+  config["time_limit"] = float(config["time_limit"])
+  if config["seed"] is not None:
+    config["seed"] = int(config["seed"])
   physics = Physics.from_xml_string(
       field.build(config["keepers"], config["takers"], float(config["region"])))
   task = Keepaway(**config)
-  return Environment(physics, task, time_limit=math.inf,
-                     n_sub_steps=params.TIMING.substeps, legacy_step=False)
+  return Environment(physics, task, time_limit=math.inf, n_sub_steps=1, legacy_step=False)

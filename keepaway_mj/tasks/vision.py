@@ -1,4 +1,9 @@
-"""What each agent perceives: full (360°, exact, every cycle) or limited vision.
+"""What each agent perceives: "full" (360°, exact, every cycle), "limited" or "quantised".
+
+"limited" is the server's default see: a 90° cone around body + neck, everything
+within 3 m, quantised, every 150 ms.  "quantised" is the keepaway framework's own
+setting: the same see with `unrestricted_vision`, 360° but still quantised and every
+150 ms.
 
 Every agent's observation has the same fixed shape.  Objects are indexed ball
 first, then players (object i + 1 is agent i):
@@ -7,9 +12,11 @@ first, then players (object i + 1 is agent i):
   velocity  (agents, objects, 2)  last perceived velocity, m/cycle
   visible   (agents, objects)     seen in this cycle's see message
   age       (agents, objects)     cycles since last seen (inf: never yet)
-  self_position, self_velocity (agents, 2) and self_heading (agents,): exact
+  self_position, self_velocity (agents, 2), self_heading and self_neck (agents,):
+                                  exact, as sense_body reports them every cycle
 
-An agent's own slot always holds its exact state.
+An agent's own slot always holds its exact state.  Velocities are the server's
+stored ones, after the decay.
 """
 
 import collections
@@ -23,7 +30,6 @@ from keepaway_mj import params
 
 VISION = params.VISION
 CYCLE_MS = round(params.TIMING.cycle_s * 1000)
-PHASE_MS = 50          # sees are 150 ms apart; agents' see clocks differ by 50 ms steps
 EPS = 1e-10            # the server's guard before log(d)
 # Kernels take params' numbers as arguments: numba's on-disk cache is keyed on this
 # file alone, so a global baked in would survive an edit of params.py.
@@ -42,6 +48,7 @@ def observation_spec(agents: int):
       ("self_position", ((agents, 2), np.float64)),
       ("self_velocity", ((agents, 2), np.float64)),
       ("self_heading", ((agents,), np.float64)),
+      ("self_neck", ((agents,), np.float64)),
   ])
   return collections.OrderedDict(
       (k, specs.Array(shape, dtype, name=k)) for k, (shape, dtype) in shapes.items())
@@ -55,14 +62,14 @@ def quantise_distance(d, log_step=VISION.dist_log_step, step=VISION.dist_step):
 
 
 @njit(cache=True)
-def _see_kernel(cycle, sees, pos, vel, heading, position, velocity, last_seen, visible,
+def _see_kernel(cycle, sees, pos, vel, heading, neck, position, velocity, last_seen, visible,
                 half_cone, visible_distance, dir_step, log_step, step):
   """Updates each seeing agent's perceptions of every other object in place."""
   agents, objects = heading.shape[0], pos.shape[0]
   for i in range(agents):
     if not sees[i]:
       continue
-    px, py, h = pos[i + 1, 0], pos[i + 1, 1], heading[i]
+    px, py, h = pos[i + 1, 0], pos[i + 1, 1], heading[i] + neck[i]
     for j in range(objects):
       if j == i + 1:
         continue
@@ -101,11 +108,11 @@ class _Vision:
     self.agents = agents
     self._own = (np.arange(agents), np.arange(agents) + 1)
 
-  def _observation(self, position, velocity, visible, age, pos, vel, heading):
+  def _observation(self, position, velocity, visible, age, pos, vel, heading, neck):
     return collections.OrderedDict([
         ("position", position), ("velocity", velocity), ("visible", visible), ("age", age),
         ("self_position", pos[1:].copy()), ("self_velocity", vel[1:].copy()),
-        ("self_heading", heading.copy()),
+        ("self_heading", heading.copy()), ("self_neck", neck.copy()),
     ])
 
 
@@ -123,20 +130,21 @@ def _everyone_sees(pos, vel, agents):
 class FullVision(_Vision):
   """360°, noise-free, every cycle: every agent sees the true state."""
 
-  def reset(self, rng, pos, vel, heading):
+  def reset(self, rng, pos, vel, heading, neck):
     del rng
-    return self.observe(0, pos, vel, heading)
+    return self.observe(0, pos, vel, heading, neck)
 
-  def observe(self, cycle, pos, vel, heading):
+  def observe(self, cycle, pos, vel, heading, neck):
     del cycle
     n = self.agents
     position, velocity = _everyone_sees(pos, vel, n)
     return self._observation(position, velocity, np.ones((n, n + 1), np.bool_),
-                             np.zeros((n, n + 1)), pos, vel, heading)
+                             np.zeros((n, n + 1)), pos, vel, heading, neck)
 
 
 class LimitedVision(_Vision):
-  """The server's vision: a 90° cone, 3 m all round, quantised, a see every 150 ms.
+  """The server's vision: a 90° cone around body + neck, 3 m all round, quantised, a see
+  every 150 ms.
 
   A see reports the state at the cycle boundary where it is read.  Distances are
   quantised logarithmically and directions rounded to 1°; a perceived velocity is
@@ -144,23 +152,26 @@ class LimitedVision(_Vision):
   distance-change report is.  Between sees each agent keeps its last perceptions.
   """
 
-  def reset(self, rng, pos, vel, heading):
+  half_cone = HALF_CONE
+
+  def reset(self, rng, pos, vel, heading, neck):
     n = self.agents
-    self._schedule = see_schedule(rng.integers(0, VISION.see_period_ms // PHASE_MS, n) * PHASE_MS)
+    phases = VISION.see_period_ms // VISION.see_phase_ms
+    self._schedule = see_schedule(rng.integers(0, phases, n) * VISION.see_phase_ms)
     self._position = np.zeros((n, n + 1, 2))
     self._velocity = np.zeros((n, n + 1, 2))
     self._last_seen = np.full((n, n + 1), -np.inf)
     # Every agent gets its first see as the episode starts.
-    return self._see(0, np.ones(n, bool), pos, vel, heading)
+    return self._see(0, np.ones(n, bool), pos, vel, heading, neck)
 
-  def observe(self, cycle, pos, vel, heading):
-    return self._see(cycle, self._schedule[cycle % 3], pos, vel, heading)
+  def observe(self, cycle, pos, vel, heading, neck):
+    return self._see(cycle, self._schedule[cycle % 3], pos, vel, heading, neck)
 
-  def _see(self, cycle, sees, pos, vel, heading):
+  def _see(self, cycle, sees, pos, vel, heading, neck):
     n = self.agents
     visible = np.zeros((n, n + 1), np.bool_)
-    _see_kernel(cycle, sees, pos, vel, heading, self._position, self._velocity,
-                self._last_seen, visible, HALF_CONE, VISION.visible_distance, DIR_STEP,
+    _see_kernel(cycle, sees, pos, vel, heading, neck, self._position, self._velocity,
+                self._last_seen, visible, self.half_cone, VISION.visible_distance, DIR_STEP,
                 VISION.dist_log_step, VISION.dist_step)
     own = self._own
     self._position[own] = pos[1:]
@@ -168,7 +179,14 @@ class LimitedVision(_Vision):
     self._last_seen[own] = cycle
     visible[own] = True
     return self._observation(self._position.copy(), self._velocity.copy(), visible,
-                             cycle - self._last_seen, pos, vel, heading)
+                             cycle - self._last_seen, pos, vel, heading, neck)
 
 
-VISIONS = {"full": FullVision, "limited": LimitedVision}
+class QuantisedVision(LimitedVision):
+  """The keepaway framework's setting: the server's see with unrestricted (360°) vision,
+  still quantised and every 150 ms."""
+
+  half_cone = math.pi
+
+
+VISIONS = {"full": FullVision, "limited": LimitedVision, "quantised": QuantisedVision}

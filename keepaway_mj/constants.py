@@ -1,0 +1,120 @@
+"""The one bundle of numbers the numba kernels take, built from `params` for a region size.
+
+The task's command and collision kernels and the skills all read this one
+`Constants` (numba's on-disk cache is keyed on each kernel's file alone, so a
+params global baked into a kernel would outlive an edit of params.py; passing the
+numbers in avoids that).  Units: m, m/cycle, m/cycle², radians.
+"""
+
+import math
+from typing import NamedTuple
+
+from keepaway_mj import params
+
+F = params.FRAMEWORK
+
+
+class Constants(NamedTuple):
+  """Server and framework numbers for one region size."""
+
+  cycle_s: float
+  # The server.
+  ball_radius: float
+  player_radius: float
+  kickable_radius: float
+  touch: float                  # centre distance of a touching player and ball
+  kickable_margin: float
+  kick_dir_weight: float
+  kick_dist_weight: float
+  kick_accel_full: float        # m/cycle² of a full-power kick at f = 1
+  dash_accel_full: float        # m/cycle² of a full-power dash
+  turn_full: float              # radians of a ±1 turn or turn_neck command
+  turn_inertia: float
+  neck_max: float
+  ball_decay: float
+  player_decay: float
+  ball_accel_max: float
+  player_accel_max: float
+  ball_speed_max: float
+  player_speed_max: float
+  player_top_speed: float       # what a full dash settles at
+  ball_rand: float
+  player_rand: float
+  collision_passes: int
+  collision_bounce: float
+  # The framework's skills.
+  hold_distance: float
+  taker_hold_distance: float
+  hold_offset: float
+  hold_turn_distance: float
+  shield_range: float
+  pass_arrival_speed: float
+  pass_full_power_fraction: float
+  pass_power_margin: float
+  pass_power_margin_pressed: float
+  pass_pressed_range: float
+  getopen_grid: int
+  getopen_half_span: float      # m either side of the centre
+  getopen_face_range: float
+  pass_cone: float
+  confidence_cycles: float
+  lost_confidence: float
+  move_angle: float
+  intercept_horizon: int
+  intercept_line_factor: float
+  intercept_backward_range: float
+  hold_range_near: float
+  hold_range_far: float
+
+
+def make(region: float = params.COACH.region) -> Constants:
+  """The constants for a square region of side `region` metres."""
+  ball, player = params.BALL, params.PLAYER
+  return Constants(
+      cycle_s=params.TIMING.cycle_s,
+      ball_radius=ball.radius,
+      player_radius=player.radius,
+      kickable_radius=params.KICKABLE_RADIUS,
+      touch=params.TOUCH,
+      kickable_margin=params.KICK.kickable_margin,
+      kick_dir_weight=params.KICK.dir_weight,
+      kick_dist_weight=params.KICK.dist_weight,
+      kick_accel_full=params.KICK_ACCEL_FULL,
+      dash_accel_full=params.DASH_ACCEL_FULL,
+      turn_full=math.radians(params.TURN.moment_max_deg),
+      turn_inertia=params.TURN.inertia_moment,
+      neck_max=math.radians(params.TURN.neck_max_deg),
+      ball_decay=ball.decay,
+      player_decay=player.decay,
+      ball_accel_max=ball.accel_max,
+      player_accel_max=player.accel_max,
+      ball_speed_max=ball.speed_max,
+      player_speed_max=player.speed_max,
+      player_top_speed=params.PLAYER_TOP_SPEED,
+      ball_rand=ball.rand,
+      player_rand=player.rand,
+      collision_passes=params.COLLISION.passes,
+      collision_bounce=params.COLLISION.bounce,
+      hold_distance=F.hold_distance,
+      taker_hold_distance=F.taker_hold_distance,
+      hold_offset=math.radians(F.hold_offset_deg),
+      hold_turn_distance=F.hold_turn_distance,
+      shield_range=F.shield_range,
+      pass_arrival_speed=F.pass_arrival_speed,
+      pass_full_power_fraction=F.pass_full_power_fraction,
+      pass_power_margin=F.pass_power_margin,
+      pass_power_margin_pressed=F.pass_power_margin_pressed,
+      pass_pressed_range=F.pass_pressed_range,
+      getopen_grid=F.getopen_grid,
+      getopen_half_span=F.getopen_span * region / 2,
+      getopen_face_range=F.getopen_face_range,
+      pass_cone=F.pass_cone,
+      confidence_cycles=F.confidence_cycles,
+      lost_confidence=F.lost_confidence,
+      move_angle=math.radians(F.move_angle_deg),
+      intercept_horizon=F.intercept_horizon,
+      intercept_line_factor=F.intercept_line_factor,
+      intercept_backward_range=F.intercept_backward_range,
+      hold_range_near=F.hold_range_near,
+      hold_range_far=F.hold_range_far,
+  )

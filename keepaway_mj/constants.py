@@ -45,7 +45,6 @@ class Constants(NamedTuple):
   # The framework's skills.
   hold_distance: float
   taker_hold_distance: float
-  hold_offset: float
   hold_turn_distance: float
   shield_range: float
   pass_arrival_speed: float
@@ -97,7 +96,6 @@ def make(region: float = params.COACH.region) -> Constants:
       collision_bounce=params.COLLISION.bounce,
       hold_distance=F.hold_distance,
       taker_hold_distance=F.taker_hold_distance,
-      hold_offset=math.radians(F.hold_offset_deg),
       hold_turn_distance=F.hold_turn_distance,
       shield_range=F.shield_range,
       pass_arrival_speed=F.pass_arrival_speed,

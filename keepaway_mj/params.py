@@ -126,7 +126,6 @@ class Framework:
 
   hold_distance: float = 0.875          # m from the predicted body position to the held ball (0.7 + radii)
   taker_hold_distance: float = 0.595    # holdBall(0.3): the taker keeps the ball closer
-  hold_offset_deg: float = 45.0         # the held spot is offset this far from straight away
   hold_turn_distance: float = 0.3       # ball this close to the spot: turn instead of kicking
   shield_range: float = 5.0             # shield when the nearest opponent is this close, m
   pass_arrival_speed: float = 1.2       # m/cycle at the receiver

@@ -9,9 +9,12 @@ import pytest  # noqa: E402
 
 from keepaway_mj import tasks  # noqa: E402
 
+NONE, DASH, TURN, KICK = 0, 1, 2, 3
 
-def place(env, positions=None, velocities=None, headings=None):
-  """Overwrites the true state of a reset environment (positions m, velocities m/cycle)."""
+
+def place(env, positions=None, velocities=None, headings=None, necks=None):
+  """Overwrites the true state of a reset environment (positions m, stored velocities m/cycle,
+  headings and necks radians)."""
   physics = env.physics
   if positions is not None:
     physics.set_positions(np.asarray(positions, float))
@@ -19,6 +22,8 @@ def place(env, positions=None, velocities=None, headings=None):
     physics.set_velocities(np.asarray(velocities, float))
   if headings is not None:
     physics.set_headings(np.asarray(headings, float))
+  if necks is not None:
+    physics.set_necks(np.asarray(necks, float))
   physics.forward()
 
 
@@ -35,10 +40,21 @@ def quiet_env():
   env = tasks.load(noise=False, seed=0)
   env.reset()
   positions = np.vstack([[0.0, 0.0], spread_out(env.task.players)])
-  place(env, positions, np.zeros_like(positions), np.zeros(env.task.players))
+  place(env, positions, np.zeros_like(positions), np.zeros(env.task.players),
+        np.zeros(env.task.players))
   return env
 
 
 def idle(env):
-  """An all-zero action."""
-  return np.zeros((env.task.players, 5))
+  """An action in which nobody does anything."""
+  return tasks.no_op(env.task.players)
+
+
+def command(env, player, kind, power=0.0, direction=0.0, neck=0.0, action=None):
+  """`action` (default idle) with one player's command set; returns the action."""
+  action = idle(env) if action is None else action
+  action["command"][player] = kind
+  action["power"][player] = power
+  action["direction"][player] = direction
+  action["neck"][player] = neck
+  return action

@@ -6,7 +6,8 @@ For a forward:
   else it is a decision step: the decision policy picks Hold (0) or Pass(k), k counted
   from the nearest teammate.
 A pass that takes several kicks carries on without new decisions.  Each forward
-judges all of this from its own world model.
+judges all of this from its own world model.  Every player sends one command row
+[command, power, direction, neck] a cycle, as the task takes it.
 """
 
 import math
@@ -15,44 +16,50 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from keepaway_mj import constants
 from keepaway_mj.decisions.state_variables import count as state_variables_count
 from keepaway_mj.decisions.state_variables import state_variables
-from keepaway_mj.skills import DECIDE, FIND_BALL, GETOPEN, GOTOBALL, HOLD, PASS, constants
-from keepaway_mj.skills.getopen import get_open
-from keepaway_mj.skills.gotoball import intercept
+from keepaway_mj.skills import DECIDE, FIND_BALL, GETOPEN, GOTOBALL, HOLD, PASS
+from keepaway_mj.skills import worldmodel
+from keepaway_mj.skills.getopen import get_open_command
+from keepaway_mj.skills.gotoball import go_to_ball, intercept
 from keepaway_mj.skills.holdball import hold_ball
-from keepaway_mj.skills.kicking import dash_to_stop, dash_toward, kick_gain, turn_to
-from keepaway_mj.skills.look import look_angle
+from keepaway_mj.skills.look import align_neck, neck_toward, search_ball
+from keepaway_mj.skills.movement import NONE
 from keepaway_mj.skills.passball import pass_ball
 from keepaway_mj.skills.taker import nearest, taker_command
-from keepaway_mj.skills.worldmodel import WorldModel, believe
 
 
 @njit(cache=True)
-def keeper_command(me, pos, vel, ball_conf, heading, keepers, passing_to, c, out):
-  """Fills `out` with keeper object `me`'s [dash, kick] from its beliefs; returns its skill.
+def keeper_command(me, pos, vel, ball_conf, heading, neck, keepers, passing_to, c, out):
+  """Fills `out` with keeper object `me`'s command from its beliefs; returns its skill.
 
   `passing_to` holds the target object of a pass under way, or −1; it is cleared
-  once the ball is out of the passer's reach.  A keeper that has lost the ball (only
-  possible with limited vision) stops and looks for it before anything else.
+  once the ball is out of the passer's reach.  Teammates' headings are not in the
+  beliefs; their interceptions are judged as if they faced the ball.
   """
   i = me - 1
+  mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
+  speed = math.sqrt(mvx * mvx + mvy * mvy)
   if ball_conf < c.lost_confidence:
     passing_to[i] = -1
-    out[0], out[1] = dash_to_stop(vel[me, 0], vel[me, 1], c)
+    search_ball(heading, speed, c, out)
+    align_neck(neck, c, out)
     return FIND_BALL
   bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
-  mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
+  ball_angle = math.atan2(by - my, bx - mx)
   r2 = c.kickable_radius ** 2
   my_d = (mx - bx) ** 2 + (my - by) ** 2
   if passing_to[i] > 0:
     if my_d <= r2:
       to = passing_to[i]
-      out[0], out[1] = dash_to_stop(mvx, mvy, c)
-      out[2], out[3], _ = pass_ball(mx, my, heading, bx, by, bvx, bvy, pos[to, 0], pos[to, 1], c)
+      pressed = _opponent_within(pos, mx, my, keepers + 1, c.pass_pressed_range)
+      pass_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[to, 0], pos[to, 1], pressed, c,
+                out)
+      neck_toward(heading, neck, speed, ball_angle, c, out)
       return PASS
     passing_to[i] = -1
-  my_t, my_x, my_y = intercept(mx, my, mvx, mvy, bx, by, bvx, bvy, c)
+  my_t, _, _ = intercept(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c)
   mate_has, sooner = False, False
   lead_t, lead_x, lead_y = math.inf, bx, by
   for j in range(1, keepers + 1):
@@ -62,94 +69,95 @@ def keeper_command(me, pos, vel, ball_conf, heading, keepers, passing_to, c, out
     if d <= r2 and (d < my_d or (d == my_d and j < me)):
       mate_has = True
     # Only whether a teammate beats me matters, so its search stops at my time.
-    t, x, y = intercept(pos[j, 0], pos[j, 1], vel[j, 0], vel[j, 1], bx, by, bvx, bvy, c, my_t)
+    facing = math.atan2(by - pos[j, 1], bx - pos[j, 0])
+    t, x, y = intercept(pos[j, 0], pos[j, 1], vel[j, 0], vel[j, 1], facing, bx, by, bvx, bvy, c,
+                        my_t)
     if t < my_t or (t == my_t and j < me):
       sooner = True
       if t < lead_t:
         lead_t, lead_x, lead_y = t, x, y
   if my_d <= r2 and not mate_has:
-    out[0], out[1] = dash_to_stop(mvx, mvy, c)
+    out[0], out[1], out[2] = NONE, 0.0, 0.0
+    neck_toward(heading, neck, speed, ball_angle, c, out)
     return DECIDE
   if mate_has or sooner:
     # The expected pass origin: the ball, or where the fastest teammate will take it.
     ox, oy = (bx, by) if mate_has else (lead_x, lead_y)
-    x, y = get_open(me, pos, ox, oy, keepers + 1, c)
-    out[0], out[1] = dash_toward(mx, my, mvx, mvy, x, y, c)
+    get_open_command(me, pos, vel, heading, ox, oy, keepers + 1, c, out)
+    neck_toward(heading, neck, speed, math.atan2(-my, -mx), c, out)
     return GETOPEN
-  out[0], out[1] = dash_toward(mx, my, mvx, mvy, my_x, my_y, c)
+  go_to_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c, out)
+  neck_toward(heading, neck, speed, ball_angle, c, out)
   return GOTOBALL
 
 
 @njit(cache=True)
-def own_kick(i, pos, heading, commands, c, kick_dv):
-  """Remembers the ball velocity agent i's kick this cycle should add, for its world model."""
-  kx, ky = commands[i, 2], commands[i, 3]
-  if kx == 0.0 and ky == 0.0:
-    kick_dv[i, 0], kick_dv[i, 1] = 0.0, 0.0
-    return
-  gain = kick_gain(pos[i + 1, 0], pos[i + 1, 1], heading, pos[0, 0], pos[0, 1], c)
-  kick_dv[i, 0], kick_dv[i, 1] = kx * gain, ky * gain
+def _opponent_within(pos, x, y, first, distance):
+  for j in range(first, pos.shape[0]):
+    if (pos[j, 0] - x) ** 2 + (pos[j, 1] - y) ** 2 <= distance * distance:
+      return True
+  return False
 
 
 @njit(cache=True)
-def team_cycle(obs_pos, obs_vel, age, self_vel, heading, keepers, passing_to, c,
-               belief_pos, belief_vel, confidence, kick_dv, modes, commands, states, teammates):
+def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, passing_to, c,
+               belief_pos, belief_vel, confidence, kicked, modes, rows, states, teammates):
   """Every player's beliefs, command and skill for one cycle, each from its own observation.
 
   For each forward at a decision step it also fills its state variables and its
   teammates from nearest to farthest.  Returns how many forwards must decide.  One
   kernel for the whole team, since each numba call costs about a microsecond.
   """
-  believe(obs_pos, obs_vel, age, 1, c, belief_pos, belief_vel, confidence)
+  worldmodel.update(visible, obs_pos, obs_vel, age, kicked, c, belief_pos, belief_vel, confidence)
   deciding = 0
   for i in range(heading.shape[0]):
     me = i + 1
     pos, vel = belief_pos[i], belief_vel[i]
-    # A player knows its own last kick: if no see has shown the ball since, add it in.
-    if age[i, 0] == 1.0:
-      for k in range(2):
-        vel[0, k] += kick_dv[i, k] * c.ball_decay
-        pos[0, k] += kick_dv[i, k] * c.ball_step
-    commands[i, :] = 0.0
+    rows[i, :] = 0.0
     if i < keepers:
-      modes[i] = keeper_command(me, pos, vel, confidence[i, 0], heading[i], keepers, passing_to,
-                                c, commands[i])
+      modes[i] = keeper_command(me, pos, vel, confidence[i, 0], heading[i], neck[i], keepers,
+                                passing_to, c, rows[i])
       if modes[i] == DECIDE:
         states[i], teammates[i] = state_variables(pos, me, keepers)
         deciding += 1
     else:
-      modes[i] = taker_command(me, pos, vel, confidence[i, 0], heading[i], keepers, c,
-                               commands[i])
-    own_kick(i, pos, heading[i], commands, c, kick_dv)
-    speed = math.sqrt(self_vel[i, 0] ** 2 + self_vel[i, 1] ** 2)
-    commands[i, 4] = turn_to(heading[i], look_angle(me, pos, confidence[i], heading[i], c),
-                             speed, c)
+      modes[i] = taker_command(me, pos, vel, confidence[i, 0], heading[i], neck[i], keepers, c,
+                               rows[i])
   return deciding
 
 
 @njit(cache=True)
-def possession_command(me, action, teammates, pos, vel, heading, keepers, passing_to, c, commands,
-                       kick_dv):
+def possession_command(me, action, teammates, pos, vel, heading, neck, keepers, passing_to, c,
+                       out):
   """Carries out a decision: Hold (0) or Pass(k) to teammates[k − 1]; returns the skill."""
-  mode = _possession(me, action, teammates, pos, vel, heading, keepers, passing_to, c,
-                     commands[me - 1])
-  own_kick(me - 1, pos, heading, commands, c, kick_dv)
-  return mode
+  bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
+  mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
+  speed = math.sqrt(mvx * mvx + mvy * mvy)
+  if action == 0:
+    # Shield from the opponent nearest the holder: the one nearest the ball swaps
+    # from cycle to cycle as the held ball moves about, and the ball would follow.
+    opp = nearest(pos, mx, my, keepers + 1, pos.shape[0], -1)
+    hold_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1],
+              c.hold_distance, c, out)
+    skill = HOLD
+  else:
+    to = teammates[action - 1]
+    passing_to[me - 1] = to
+    pressed = _opponent_within(pos, mx, my, keepers + 1, c.pass_pressed_range)
+    pass_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[to, 0], pos[to, 1], pressed, c,
+              out)
+    skill = PASS
+  neck_toward(heading, neck, speed, math.atan2(by - my, bx - mx), c, out)
+  return skill
 
 
 @njit(cache=True)
-def _possession(me, action, teammates, pos, vel, heading, keepers, passing_to, c, out):
-  bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
-  mx, my = pos[me, 0], pos[me, 1]
-  if action == 0:
-    opp = nearest(pos, mx, my, keepers + 1, pos.shape[0])
-    out[2], out[3] = hold_ball(mx, my, vel[me, 0], vel[me, 1], heading, bx, by, bvx, bvy,
-                               pos[opp, 0], pos[opp, 1], c)
-    return HOLD
-  to = teammates[action - 1]
-  passing_to[me - 1] = to
-  out[2], out[3], _ = pass_ball(mx, my, heading, bx, by, bvx, bvy, pos[to, 0], pos[to, 1], c)
-  return PASS
+def send(rows, belief_pos, heading, c, kicked, command, power, direction, neck):
+  """Copies the command rows into the action arrays and remembers each player's own kick."""
+  for i in range(rows.shape[0]):
+    worldmodel.own_kick(i + 1, belief_pos[i], heading[i], rows[i], c, kicked[i])
+    command[i] = int(rows[i, 0])
+    power[i], direction[i], neck[i] = rows[i, 1], rows[i, 2], rows[i, 3]
 
 
 class Decision(NamedTuple):
@@ -166,38 +174,41 @@ class Team:
 
   Args:
     keepers, takers, region: the task's sizes.
-    policy: a `DecisionPolicy`, asked at every decision step.
+    policy: a `DecisionPolicy`, asked at every decision step (None: the caller decides,
+      as the gymnasium adapter does).
   """
 
   def __init__(self, keepers: int, takers: int, region: float, policy):
     self.keepers, self.takers, self.policy = keepers, takers, policy
+    players = keepers + takers
     self.c = constants.make(region)
-    self.world = WorldModel(keepers + takers, self.c)
-    self.modes = np.zeros(keepers + takers, np.int64)
-    self.commands = np.zeros((keepers + takers, 5))
+    self.world = worldmodel.WorldModel(players)
+    self.modes = np.zeros(players, np.int64)
+    self.rows = np.zeros((players, 4))
     self.passing_to = np.full(keepers, -1, np.int64)
-    self.kick_dv = np.zeros((keepers + takers, 2))
     self.states = np.zeros((keepers, state_variables_count(keepers, takers)))
     self.teammates = np.zeros((keepers, keepers - 1), np.int64)
+    self.action = {"command": np.zeros(players, np.int64), "power": np.zeros(players),
+                   "direction": np.zeros(players), "neck": np.zeros(players)}
 
   def reset(self) -> None:
-    """Forgets any pass under way and any last kick, for a new episode."""
+    """Forgets any pass under way and every belief, for a new episode."""
     self.passing_to[:] = -1
-    self.kick_dv[:] = 0.0
+    self.world.reset()
 
   def plan(self, observation) -> list[int]:
     """Every player's command for this cycle; returns the forwards at a decision step.
 
-    Their state variables are in `states[i]`; each needs `carry_out(i, action)` before
-    the commands are sent.
+    Their state variables are in `states[i]`; each needs `carry_out(i, action)`, and
+    then `send()` gives the action for `env.step`.
     """
     world = self.world
-    self._heading = observation["self_heading"]
+    self._heading, self._neck = observation["self_heading"], observation["self_neck"]
     deciding = team_cycle(
-        observation["position"], observation["velocity"], observation["age"],
-        observation["self_velocity"], self._heading, self.keepers, self.passing_to, self.c,
-        world.position, world.velocity, world.confidence, self.kick_dv, self.modes,
-        self.commands, self.states, self.teammates)
+        observation["visible"], observation["position"], observation["velocity"],
+        observation["age"], self._heading, self._neck, self.keepers, self.passing_to, self.c,
+        world.position, world.velocity, world.confidence, world.kicked, self.modes, self.rows,
+        self.states, self.teammates)
     if not deciding:
       return []
     return [i for i in range(self.keepers) if self.modes[i] == DECIDE]
@@ -215,18 +226,12 @@ class Team:
                        f"(pass to the k-th nearest teammate), got {action!r}")
     world = self.world
     self.modes[i] = possession_command(i + 1, int(action), self.teammates[i], world.position[i],
-                                       world.velocity[i], self._heading[i], self.keepers,
-                                       self.passing_to, self.c, self.commands, self.kick_dv)
+                                       world.velocity[i], self._heading[i], self._neck[i],
+                                       self.keepers, self.passing_to, self.c, self.rows[i])
 
-  def act(self, observation, cycle: int):
-    """One cycle with the team's own decision policy: (commands, decisions made)."""
-    decisions = []
-    for i in self.plan(observation):
-      state = self.states[i].copy()
-      action = self.policy.decide(state, i, cycle)
-      try:
-        self.carry_out(i, action)
-      except ValueError as e:
-        raise ValueError(f"decision policy {type(self.policy).__name__}: {e}") from None
-      decisions.append(Decision(i, state, int(action), cycle))
-    return self.commands, decisions
+  def send(self) -> dict:
+    """This cycle's action for `env.step`, once every decision is carried out."""
+    a = self.action
+    send(self.rows, self.world.position, self._heading, self.c, self.world.kicked, a["command"],
+         a["power"], a["direction"], a["neck"])
+    return a

@@ -1,6 +1,6 @@
 """The runner: the one episode loop.
 
-Each cycle it carries the observation to the team and the team's commands back to
+Each cycle it carries the observation to the team and the team's action back to
 `env.step`.  It emits events to recorders: `on_decision` for every decision step,
 `on_cycle` after every step, `on_episode_end` once per episode.  An experiment is
 a runner plus recorders plus a configuration, never a new loop.
@@ -84,7 +84,7 @@ class Runner:
         decision = Decision(forward, state, int(action), task.cycle)
         for r in self._on_decision:
           r.on_decision(self, decision)
-      self.step = env.step(team.commands)
+      self.step = env.step(team.send())
       self.total_cycles += 1
       for r in self._on_cycle:
         r.on_cycle(self)

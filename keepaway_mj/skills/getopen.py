@@ -4,11 +4,15 @@ Candidates are a 5×5 grid over the central 70% of the region.  A point counts o
 if no taker lies in the cone from the expected pass origin to it (perpendicular
 distance under 0.3 × the along-line distance, and between the two); among those the
 lowest sum of 1/distance to every other player wins.  If none counts: the centre.
+The player runs there with moveToPos and, once within 1.5 m, turns to face the ball.
 """
 
 import math
 
 from numba import njit
+
+from keepaway_mj.server import wrap_angle
+from keepaway_mj.skills.movement import NONE, move_to, turn_toward
 
 
 @njit(cache=True)
@@ -52,3 +56,18 @@ def get_open(me, pos, origin_x, origin_y, takers_from, c):
       if score < best:
         best_x, best_y, best = x, y, score
   return best_x, best_y
+
+
+@njit(cache=True)
+def get_open_command(me, pos, vel, heading, origin_x, origin_y, takers_from, c, out):
+  """Fills `out` with this cycle's GetOpen command for player object `me`."""
+  x, y = get_open(me, pos, origin_x, origin_y, takers_from, c)
+  mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
+  if (x - mx) ** 2 + (y - my) ** 2 > c.getopen_face_range ** 2:
+    move_to(mx, my, mvx, mvy, heading, x, y, False, c, out)
+    return
+  face = math.atan2(pos[0, 1] - my - mvy, pos[0, 0] - mx - mvx)
+  if abs(wrap_angle(face - heading)) > c.move_angle:
+    turn_toward(heading, face, math.sqrt(mvx * mvx + mvy * mvy), c, out)
+  else:
+    out[0], out[1], out[2] = NONE, 0.0, 0.0

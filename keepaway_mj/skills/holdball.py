@@ -1,40 +1,48 @@
-"""HoldBall: keep the ball kickable, shielded on the side away from the nearest opponent."""
+"""HoldBall: keep the ball kickable, placed on the side away from the nearest opponent.
+
+After the framework's `holdBall`: with an opponent within 5 m the ball goes to the
+spot `hold_distance` from where the body will be next cycle, in the direction from
+that opponent to the player (the framework offsets it 45° by the opponent's body
+angle, which our players do not perceive; an offset toward the ball's side measured
+shorter holds, 2.72 s against 3.01 s for Always Hold); otherwise straight ahead of the body.  The ball is placed in one kick, or stopped
+first if one kick cannot place it; if it will already lie within 0.3 m of the spot,
+the player turns its body away from the opponent instead, which keeps the ball
+shielded and the next kick strong.
+"""
 
 import math
 
 from numba import njit
 
-from keepaway_mj import server
-from keepaway_mj.skills.kicking import kick_to_velocity
+from keepaway_mj.skills.kicking import freeze_ball, kick_to_spot
+from keepaway_mj.skills.movement import turn_toward
 
 
 @njit(cache=True)
-def held_spot(me_x, me_y, ball_x, ball_y, want_angle, c):
-  """Where the ball should be next cycle: hold_distance from the body, turned toward
-  `want_angle` by at most shield_step so it goes round the body, not through it."""
-  now = math.atan2(ball_y - me_y, ball_x - me_x)
-  step = max(-c.shield_step, min(c.shield_step, server.wrap_angle(want_angle - now)))
-  angle = now + step
-  return me_x + c.hold_distance * math.cos(angle), me_y + c.hold_distance * math.sin(angle)
+def hold_spot(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, opp_x, opp_y, distance, c):
+  """(x, y, facing): where the held ball should be next cycle, and which way to face."""
+  next_x, next_y = me_x + me_vx, me_y + me_vy
+  ox, oy = next_x - opp_x, next_y - opp_y
+  if ox * ox + oy * oy <= c.shield_range ** 2:
+    # Straight away from the opponent: the framework offsets the spot 45° to the side
+    # the opponent's body is not turned to, and opponents' bodies are not in our beliefs.
+    away = math.atan2(oy, ox)
+    angle = away
+  else:
+    away = heading
+    angle = heading
+  return next_x + distance * math.cos(angle), next_y + distance * math.sin(angle), away
 
 
 @njit(cache=True)
 def hold_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, opp_x, opp_y,
-              c):
-  """The kick (x, y) that holds the ball one more cycle, shielded from the opponent at (opp_x, opp_y).
-
-  Within shield_range the ball is kept directly away from that opponent; otherwise it
-  stays on the side where it is.  The spot is taken around where the player will be
-  after the cycle, since a player being pushed keeps moving.
-  """
-  next_x, next_y = me_x + me_vx * c.player_step, me_y + me_vy * c.player_step
-  ox, oy = next_x - opp_x, next_y - opp_y
-  if math.sqrt(ox * ox + oy * oy) <= c.shield_range:
-    want = math.atan2(oy, ox)
-  else:
-    want = math.atan2(ball_y - next_y, ball_x - next_x)
-  x, y = held_spot(next_x, next_y, ball_x, ball_y, want, c)
-  # The ball is to land on the spot after one cycle of rolling.
-  kx, ky, _ = kick_to_velocity(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy,
-                               (x - ball_x) / c.ball_step, (y - ball_y) / c.ball_step, c)
-  return kx, ky
+              distance, c, out):
+  """Fills `out` with this cycle's HoldBall command, shielding from the opponent at (opp_x, opp_y)."""
+  x, y, facing = hold_spot(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, opp_x, opp_y,
+                           distance, c)
+  nx, ny = ball_x + ball_vx, ball_y + ball_vy
+  if (nx - x) ** 2 + (ny - y) ** 2 <= c.hold_turn_distance ** 2:
+    turn_toward(heading, facing, math.sqrt(me_vx ** 2 + me_vy ** 2), c, out)
+    return
+  if kick_to_spot(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c, out) > 1.0:
+    freeze_ball(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)

@@ -1,23 +1,35 @@
-"""Where an agent looks: at the ball, or at what it has lost, the ball first."""
+"""Where an agent looks: the neck command that points body + neck at a direction.
+
+After the framework: a player going for the ball or holding it looks at the ball, a
+keeper getting open looks at the region's centre, and a player that has lost the
+ball aligns its neck with its body while the body turns to search.
+"""
 
 import math
 
 from numba import njit
 
+from keepaway_mj.server import wrap_angle
+from keepaway_mj.skills.movement import TURN, turn_effect
+
 
 @njit(cache=True)
-def look_angle(me, pos, conf, heading, c):
-  """The direction (radians) agent object `me` should face this cycle.
+def neck_toward(heading, neck, speed, angle, c, out):
+  """Sets out[3], the turn_neck that points body + neck at `angle` after this cycle's body turn."""
+  if out[0] == TURN:
+    heading = heading + turn_effect(out[2], speed, c)
+  want = max(-c.neck_max, min(c.neck_max, wrap_angle(angle - heading)))
+  out[3] = max(-1.0, min(1.0, (want - neck) / c.turn_full))
 
-  A lost ball (confidence below lost_confidence) is searched for by turning a quarter
-  circle a cycle, so a 90° cone sweeps the field in four; its extrapolated position
-  is no guide by then.  Otherwise the agent looks at the least certain other object
-  if that one is lost, and at the ball if not.
-  """
-  if conf[0] < c.lost_confidence:
-    return heading + math.pi / 2
-  target, worst = 0, c.lost_confidence
-  for j in range(1, pos.shape[0]):
-    if j != me and conf[j] < worst:
-      target, worst = j, conf[j]
-  return math.atan2(pos[target, 1] - pos[me, 1], pos[target, 0] - pos[me, 0])
+
+@njit(cache=True)
+def align_neck(neck, c, out):
+  """Sets out[3] to bring the neck back in line with the body."""
+  out[3] = max(-1.0, min(1.0, -neck / c.turn_full))
+
+
+@njit(cache=True)
+def search_ball(heading, speed, c, out):
+  """Turns the body a quarter circle with the neck aligned: a 90° cone sweeps the field in four."""
+  out[0], out[1] = TURN, 0.0
+  out[2] = max(-1.0, min(1.0, 0.5 * math.pi * (1.0 + c.turn_inertia * speed) / c.turn_full))

@@ -1,42 +1,55 @@
-"""PassBall(k): kick toward a teammate so the ball arrives at about 1.2 m/cycle.
+"""PassBall(k): kickTo(teammate, 1.2), a kick that arrives at about 1.2 m/cycle.
 
-A ball at speed v0 rolls until it slows to v_a over (v0 − v_a)·step/(1 − decay) m,
-so a pass over D metres starts at v0 = v_a + D·(1 − decay)/step, capped at speed_max.
-When one kick cannot reach that velocity, or the ball's path would run through the
-passer's own body, the pass takes more kicks: the later ones are not new decisions.
+A ball with stored speed v0 covers (v0 − v_a)/(1 − decay) m before it slows to v_a,
+so a pass over D metres starts at v0 = v_a + D·(1 − decay).  After the framework's
+`kickTo`: if that exceeds the ball's top speed, kick at full power when the ball
+still leaves faster than 0.85 × 2.7 m/cycle, else stop it first; if one kick would
+need more than 105% of the power available where the ball lies (130% with an
+opponent within 2 m), first kick the ball to the spot in front of the body.  Later
+kicks continue the pass while the ball stays kickable; they are not new decisions.
 """
 
 import math
 
 from numba import njit
 
-from keepaway_mj.skills.holdball import held_spot
-from keepaway_mj.skills.kicking import kick_to_velocity
+from keepaway_mj.skills.kicking import freeze_ball, kick_gain, kick_to_spot, kick_to_velocity
 
 
 @njit(cache=True)
 def pass_speed(distance, c):
   """Starting speed (m/cycle) for a pass over `distance` m to arrive at pass_arrival_speed."""
-  return min(c.ball_speed_max,
-             c.pass_arrival_speed + distance * (1.0 - c.ball_decay) / c.ball_step)
+  return c.pass_arrival_speed + distance * (1.0 - c.ball_decay)
 
 
 @njit(cache=True)
-def pass_ball(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, to_x, to_y, c):
-  """(kick_x, kick_y, last): this cycle's kick of a pass to (to_x, to_y); `last` if it completes it."""
+def pass_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, to_x, to_y,
+              pressed, c, out):
+  """Fills `out` with this cycle's kick of a pass to (to_x, to_y); returns True if it sends the
+  ball on its way (False: a preparing kick).  `pressed`: an opponent is within 2 m."""
   dx, dy = to_x - ball_x, to_y - ball_y
   distance = max(math.sqrt(dx * dx + dy * dy), 1e-9)
   ux, uy = dx / distance, dy / distance
-  # Does the ball's line toward the target pass through the passer?
-  px, py = me_x - ball_x, me_y - ball_y
-  along = px * ux + py * uy
-  across = abs(px * uy - py * ux)
-  if along > 0.0 and across < c.touch + 0.05:
-    # Take the ball round the body to the target's side first.
-    x, y = held_spot(me_x, me_y, ball_x, ball_y, math.atan2(uy, ux), c)
-    kx, ky, _ = kick_to_velocity(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy,
-                                 (x - ball_x) / c.ball_step, (y - ball_y) / c.ball_step, c)
-    return kx, ky, False
   speed = pass_speed(distance, c)
-  return kick_to_velocity(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy,
-                          ux * speed, uy * speed, c)
+  gain = kick_gain(me_x, me_y, heading, ball_x, ball_y, c)
+  if speed > c.ball_speed_max:
+    # The fastest ball one kick can send this way: full power along the needed change.
+    along = ball_vx * ux + ball_vy * uy
+    across = -ball_vx * uy + ball_vy * ux
+    reach = gain * gain - across * across
+    fastest = along + math.sqrt(reach) if reach > 0.0 else 0.0
+    if fastest < c.pass_full_power_fraction * c.ball_speed_max:
+      freeze_ball(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)
+      return False
+    speed = c.ball_speed_max
+  need = kick_to_velocity(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, ux * speed,
+                          uy * speed, c, out)
+  margin = c.pass_power_margin_pressed if pressed else c.pass_power_margin
+  if need > margin:
+    # Too weak from here: bring the ball in front of the body first.
+    x = me_x + me_vx + c.hold_distance * math.cos(heading)
+    y = me_y + me_vy + c.hold_distance * math.sin(heading)
+    if kick_to_spot(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c, out) > 1.0:
+      freeze_ball(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)
+    return False
+  return True

@@ -1,63 +1,84 @@
-"""The takers: both go to the ball; the one on the ball holds it; the other does not fight for it."""
+"""The takers, after the keepaway framework.
+
+The taker nearest the ball goes to it and, with the ball kickable, holds it with
+holdBall(0.3) (the ball 0.595 m from the body).  The second, seeing its teammate on
+the ball, only turns its body to the ball; otherwise it goes to the ball too.  A third
+or later taker marks a keeper: it stands between the ball and the keeper it is
+nearest to.  A taker that has lost the ball searches for it.
+"""
 
 import math
 
 from numba import njit
 
-from keepaway_mj.skills import FIND_BALL, GOTOBALL, HOLD, STAND_OFF
+from keepaway_mj.skills import FACE_BALL, FIND_BALL, GOTOBALL, HOLD, MARK
 from keepaway_mj.skills.gotoball import go_to_ball
 from keepaway_mj.skills.holdball import hold_ball
-from keepaway_mj.skills.kicking import dash_to_stop, dash_toward
+from keepaway_mj.skills.look import align_neck, neck_toward, search_ball
+from keepaway_mj.skills.movement import move_to, turn_toward
 
-STAND_OFF_DISTANCE = 2.0      # m a taker keeps from the ball a teammate holds
+MARK_FRACTION = 0.3     # of the way from the marked keeper toward the ball
 
 
 @njit(cache=True)
-def nearest(pos, x, y, first, last):
-  """Object index in [first, last) nearest to (x, y)."""
+def nearest(pos, x, y, first, last, skip):
+  """Object index in [first, last), other than `skip`, nearest to (x, y)."""
   best, best_d = first, math.inf
   for j in range(first, last):
     d = (pos[j, 0] - x) ** 2 + (pos[j, 1] - y) ** 2
-    if d < best_d:
+    if j != skip and d < best_d:
       best, best_d = j, d
   return best
 
 
 @njit(cache=True)
-def taker_command(me, pos, vel, ball_conf, heading, keepers, c, out):
-  """Fills `out` with taker object `me`'s [dash, kick] from its beliefs; returns its skill.
+def rank_to_ball(pos, me, first, last):
+  """How many objects in [first, last) are nearer the ball than `me` (ties by index)."""
+  my_d = (pos[me, 0] - pos[0, 0]) ** 2 + (pos[me, 1] - pos[0, 1]) ** 2
+  rank = 0
+  for j in range(first, last):
+    d = (pos[j, 0] - pos[0, 0]) ** 2 + (pos[j, 1] - pos[0, 1]) ** 2
+    if j != me and (d < my_d or (d == my_d and j < me)):
+      rank += 1
+  return rank
 
-  A taker holds the ball when it is the taker nearest to it among those with it
-  kickable; another taker with the ball kickable stands off 2 m away.  A taker that
-  has lost the ball stops and looks for it.
-  """
+
+@njit(cache=True)
+def taker_command(me, pos, vel, ball_conf, heading, neck, keepers, c, out):
+  """Fills `out` with taker object `me`'s command from its beliefs; returns its skill."""
+  mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
+  speed = math.sqrt(mvx * mvx + mvy * mvy)
   if ball_conf < c.lost_confidence:
-    out[0], out[1] = dash_to_stop(vel[me, 0], vel[me, 1], c)
+    search_ball(heading, speed, c, out)
+    align_neck(neck, c, out)
     return FIND_BALL
-  bx, by = pos[0, 0], pos[0, 1]
-  mx, my = pos[me, 0], pos[me, 1]
+  bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
   takers_from = keepers + 1
-  r2 = c.kickable_radius ** 2
-  my_d = (mx - bx) ** 2 + (my - by) ** 2
-  teammate_on_ball = False
-  for j in range(takers_from, pos.shape[0]):
-    d = (pos[j, 0] - bx) ** 2 + (pos[j, 1] - by) ** 2
-    if j != me and d <= r2 and (d < my_d or (d == my_d and j < me)):
-      teammate_on_ball = True
-  if teammate_on_ball:
-    dx, dy = mx - bx, my - by
-    d = max(math.sqrt(dx * dx + dy * dy), 1e-9)
-    if d < STAND_OFF_DISTANCE:
-      out[0], out[1] = dash_toward(mx, my, vel[me, 0], vel[me, 1], bx + dx / d * STAND_OFF_DISTANCE,
-                                   by + dy / d * STAND_OFF_DISTANCE, c)
+  rank = rank_to_ball(pos, me, takers_from, pos.shape[0])
+  ball_angle = math.atan2(by - my, bx - mx)
+  if rank == 0:
+    if (bx - mx) ** 2 + (by - my) ** 2 <= c.kickable_radius ** 2:
+      opp = nearest(pos, mx, my, 1, takers_from, -1)
+      hold_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1],
+                c.taker_hold_distance, c, out)
+      skill = HOLD
     else:
-      out[0], out[1] = dash_to_stop(vel[me, 0], vel[me, 1], c)
-    return STAND_OFF
-  if my_d <= r2:
-    opponent = nearest(pos, mx, my, 1, takers_from)
-    out[0], out[1] = dash_to_stop(vel[me, 0], vel[me, 1], c)
-    out[2], out[3] = hold_ball(mx, my, vel[me, 0], vel[me, 1], heading, bx, by, vel[0, 0],
-                               vel[0, 1], pos[opponent, 0], pos[opponent, 1], c)
-    return HOLD
-  out[0], out[1] = go_to_ball(mx, my, vel[me, 0], vel[me, 1], bx, by, vel[0, 0], vel[0, 1], c)
-  return GOTOBALL
+      go_to_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c, out)
+      skill = GOTOBALL
+  elif rank == 1:
+    first = nearest(pos, bx, by, takers_from, pos.shape[0], me)
+    if (pos[first, 0] - bx) ** 2 + (pos[first, 1] - by) ** 2 <= c.kickable_radius ** 2:
+      turn_toward(heading, ball_angle, speed, c, out)
+      skill = FACE_BALL
+    else:
+      go_to_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c, out)
+      skill = GOTOBALL
+  else:
+    holder = nearest(pos, bx, by, 1, takers_from, -1)
+    mark = nearest(pos, mx, my, 1, takers_from, holder)
+    x = pos[mark, 0] + MARK_FRACTION * (bx - pos[mark, 0])
+    y = pos[mark, 1] + MARK_FRACTION * (by - pos[mark, 1])
+    move_to(mx, my, mvx, mvy, heading, x, y, False, c, out)
+    skill = MARK
+  neck_toward(heading, neck, speed, ball_angle, c, out)
+  return skill

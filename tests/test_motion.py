@@ -1,0 +1,482 @@
+"""Exact server motion: every cycle of the task equals a plain-Python transcription of the
+soccer server's cycle (reference sheet, "Commands", "The cycle, in the server's order",
+"Collisions"), written here independently of keepaway_mj/tasks/actuation.py."""
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import DASH, KICK, NONE, TURN
+from keepaway_mj import tasks
+
+# The server's numbers (v9), straight from the reference sheet, in its units.
+BALL_RADIUS, PLAYER_RADIUS = 0.085, 0.3
+BALL_DECAY, PLAYER_DECAY = 0.94, 0.4
+BALL_SPEED_MAX, PLAYER_SPEED_MAX = 2.7, 1.0
+BALL_ACCEL_MAX, PLAYER_ACCEL_MAX = 2.7, 1.0
+KICKABLE = 0.3 + 0.085 + 0.7                 # 1.085 m, centre to centre
+KICKABLE_MARGIN = 0.7
+KICK_POWER_RATE, DASH_POWER_RATE = 0.027, 0.006
+INERTIA_MOMENT = 5.0
+NECK_MAX = math.radians(90.0)
+COLLISION_PASSES, BOUNCE = 10, -0.1
+TOL = 1e-9
+
+
+def wrap(a):
+  return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+class Server:
+  """The server's state in plain Python: object 0 is the ball, object i + 1 is player i.
+
+  Velocities are the stored ones (after the decay); headings and necks in radians.
+  """
+
+  def __init__(self, pos, vel, heading, neck):
+    self.pos = [[float(x), float(y)] for x, y in pos]
+    self.vel = [[float(x), float(y)] for x, y in vel]
+    self.heading = [float(h) for h in heading]
+    self.neck = [float(n) for n in neck]
+    self.collided = []
+
+  @classmethod
+  def of(cls, env):
+    p = env.physics
+    return cls(p.positions(), p.velocities(), p.headings(), p.necks())
+
+  def cycle(self, action):
+    """One server cycle without noise: commands, motion, then collisions."""
+    players = len(self.heading)
+    accel = [[0.0, 0.0] for _ in range(players + 1)]
+    for i in range(players):
+      kind = int(action["command"][i])
+      power = float(action["power"][i]) * 100.0
+      moment = float(action["direction"][i]) * 180.0       # degrees
+      h = self.heading[i]
+      if kind == TURN:
+        speed = math.hypot(*self.vel[i + 1])
+        self.heading[i] = wrap(h + math.radians(moment) / (1.0 + INERTIA_MOMENT * speed))
+      elif kind == DASH:
+        a = power * DASH_POWER_RATE                    # along the body only
+        accel[i + 1][0] += a * math.cos(h)
+        accel[i + 1][1] += a * math.sin(h)
+      elif kind == KICK:
+        dx = self.pos[0][0] - self.pos[i + 1][0]
+        dy = self.pos[0][1] - self.pos[i + 1][1]
+        distance = math.hypot(dx, dy)
+        if distance <= KICKABLE:
+          off = abs(math.degrees(wrap(math.atan2(dy, dx) - h)))
+          # f is in [0.5, 1] (the sheet): the gap is never negative.
+          gap = max(distance - (PLAYER_RADIUS + BALL_RADIUS), 0.0)
+          f = 1.0 - 0.25 * off / 180.0 - 0.25 * gap / KICKABLE_MARGIN
+          a = power * KICK_POWER_RATE * f
+          angle = h + math.radians(moment)
+          accel[0][0] += a * math.cos(angle)           # kicks of several players add up
+          accel[0][1] += a * math.sin(angle)
+      neck = self.neck[i] + math.radians(float(action["neck"][i]) * 180.0)
+      self.neck[i] = min(NECK_MAX, max(-NECK_MAX, neck))
+    for k in range(players + 1):
+      ball = k == 0
+      accel_max = BALL_ACCEL_MAX if ball else PLAYER_ACCEL_MAX
+      speed_max = BALL_SPEED_MAX if ball else PLAYER_SPEED_MAX
+      decay = BALL_DECAY if ball else PLAYER_DECAY
+      ax, ay = accel[k]
+      vx, vy = self.vel[k]
+      if ax != 0.0 or ay != 0.0:
+        a = math.hypot(ax, ay)
+        if a > accel_max:
+          ax, ay = ax * accel_max / a, ay * accel_max / a
+        vx, vy = vx + ax, vy + ay
+        speed = math.hypot(vx, vy)
+        if speed > speed_max:
+          vx, vy = vx * speed_max / speed, vy * speed_max / speed
+      # (noise off)
+      self.pos[k][0] += vx
+      self.pos[k][1] += vy
+      self.vel[k] = [vx * decay, vy * decay]
+    self.collide()
+
+  def collide(self):
+    """Split every overlapping pair to (r_a + r_b)/2 either side of its midpoint, each object to
+    the mean of its split positions, up to 10 passes; then collided velocities × −0.1."""
+    n = len(self.pos)
+    radius = [BALL_RADIUS] + [PLAYER_RADIUS] * (n - 1)
+    collided = [False] * n
+    for _ in range(COLLISION_PASSES):
+      sums = [[0.0, 0.0, 0] for _ in range(n)]
+      overlap = False
+      for a in range(n):
+        for b in range(a + 1, n):
+          reach = radius[a] + radius[b]
+          dx = self.pos[b][0] - self.pos[a][0]
+          dy = self.pos[b][1] - self.pos[a][1]
+          d = math.hypot(dx, dy)
+          if d >= reach:
+            continue
+          overlap = True
+          collided[a] = collided[b] = True
+          ux, uy = dx / d, dy / d
+          mx = (self.pos[a][0] + self.pos[b][0]) / 2
+          my = (self.pos[a][1] + self.pos[b][1]) / 2
+          for k, sign in ((a, -1.0), (b, 1.0)):
+            sums[k][0] += mx + sign * ux * reach / 2
+            sums[k][1] += my + sign * uy * reach / 2
+            sums[k][2] += 1
+      if not overlap:
+        break
+      for k in range(n):
+        if sums[k][2]:
+          self.pos[k] = [sums[k][0] / sums[k][2], sums[k][1] / sums[k][2]]
+    for k in range(n):
+      if collided[k]:
+        self.vel[k] = [BOUNCE * self.vel[k][0], BOUNCE * self.vel[k][1]]
+    self.collided = [k for k in range(n) if collided[k]]
+
+
+def assert_same(env, server):
+  """The env's positions, velocities, headings and necks equal the transcription's to 1e-9."""
+  p = env.physics
+  np.testing.assert_allclose(p.positions(), server.pos, rtol=0, atol=TOL)
+  np.testing.assert_allclose(p.velocities(), server.vel, rtol=0, atol=TOL)
+  turned = (p.headings() - np.array(server.heading) + np.pi) % (2 * np.pi) - np.pi
+  np.testing.assert_allclose(turned, 0.0, atol=TOL)
+  np.testing.assert_allclose(p.necks(), server.neck, rtol=0, atol=TOL)
+
+
+def field(keepers=3, takers=2):
+  """A noise-free, reset task on the largest region, so nothing goes out."""
+  env = tasks.load(keepers=keepers, takers=takers, region=200.0, noise=False, seed=0)
+  env.reset()
+  return env
+
+
+def setup(env, pos, vel=None, heading=None, neck=None):
+  """Places the objects (others far away, apart) and returns the matching transcription."""
+  n = env.task.players
+  positions = np.array([[60.0 - 5.0 * i, 80.0] for i in range(n + 1)])
+  positions[:len(pos)] = pos
+  velocities = np.zeros((n + 1, 2))
+  if vel is not None:
+    velocities[:len(vel)] = vel
+  headings = np.zeros(n)
+  if heading is not None:
+    headings[:len(heading)] = heading
+  necks = np.zeros(n)
+  if neck is not None:
+    necks[:len(neck)] = neck
+  p = env.physics
+  p.set_positions(positions)
+  p.set_velocities(velocities)
+  p.set_headings(headings)
+  p.set_necks(necks)
+  p.forward()
+  server = Server.of(env)
+  assert_same(env, server)
+  return server
+
+
+def run(env, server, actions):
+  """Steps the env and the transcription side by side, comparing after every cycle.
+
+  Returns the env's positions, stored velocities and headings after each cycle.
+  """
+  trace = []
+  for action in actions:
+    env.task.referee.reset()         # hand-built scenes must not end as "taken"
+    step = env.step(action)
+    assert not step.last()
+    server.cycle(action)
+    assert_same(env, server)
+    p = env.physics
+    trace.append((p.positions().copy(), p.velocities().copy(), p.headings().copy()))
+  return trace
+
+
+def act(players, **per_player):
+  """An action with `per_player[i] = (command, power, direction[, neck])` for the named players."""
+  action = tasks.no_op(players)
+  for key, values in per_player.items():
+    i = int(key[1:])
+    values = tuple(values) + (0.0,) * (4 - len(values))
+    for name, v in zip(("command", "power", "direction", "neck"), values):
+      action[name][i] = v
+  return action
+
+
+def idle_for(players, cycles):
+  return [tasks.no_op(players) for _ in range(cycles)]
+
+
+def test_a_kicked_ball_rolls_the_servers_distances():
+  env = field()
+  # Keeper 0 at the origin facing +x, the ball touching it straight ahead: f = 1.
+  server = setup(env, [[0.385, 0.0], [0.0, 0.0]])
+  trace = run(env, server, [act(5, p0=(KICK, 1.0, 0.0))] + idle_for(5, 19))
+  rolled = [pos[0, 0] - 0.385 for pos, _, _ in trace]
+  np.testing.assert_allclose(rolled[:4], [2.7, 5.238, 7.62372, 9.866297], atol=TOL)
+  np.testing.assert_allclose(trace[0][1][0], [2.7 * 0.94, 0.0], atol=TOL)
+  np.testing.assert_allclose([pos[0, 1] for pos, _, _ in trace], 0.0, atol=TOL)
+  np.testing.assert_allclose(trace[-1][0][1], [0.0, 0.0], atol=TOL)   # the kicker stays
+
+
+def test_a_kick_at_an_angle_and_off_centre_ball():
+  env = field()
+  # Ball 30° off the heading at 0.8 m; kick 90° left of a body facing 60°.
+  h = math.radians(60.0)
+  ball = 0.8 * np.array([math.cos(h - math.radians(30)), math.sin(h - math.radians(30))])
+  server = setup(env, [ball, [0.0, 0.0]], heading=[h])
+  trace = run(env, server, [act(5, p0=(KICK, 0.7, 0.5))] + idle_for(5, 19))
+  f = 1 - 0.25 * 30 / 180 - 0.25 * (0.8 - 0.385) / 0.7
+  v = 0.7 * 2.7 * f * np.array([math.cos(h + math.pi / 2), math.sin(h + math.pi / 2)])
+  np.testing.assert_allclose(trace[0][0][0], ball + v, atol=TOL)
+  np.testing.assert_allclose(trace[0][1][0], 0.94 * v, atol=TOL)
+
+
+def test_a_full_dash_then_coasting():
+  env = field()
+  h = math.radians(30.0)
+  server = setup(env, [[0.0, 0.0], [5.0, 5.0]], heading=[h])
+  trace = run(env, server, [act(5, p0=(DASH, 1.0))] * 5 + idle_for(5, 15))
+  along = [(pos[1] - [5.0, 5.0]) @ [math.cos(h), math.sin(h)] for pos, _, _ in trace]
+  np.testing.assert_allclose(along[:6], [0.6, 1.44, 2.376, 3.3504, 4.34016, 4.736064], atol=TOL)
+  across = [(pos[1] - [5.0, 5.0]) @ [-math.sin(h), math.cos(h)] for pos, _, _ in trace]
+  np.testing.assert_allclose(across, 0.0, atol=TOL)
+  # Stored speeds are the moved distances times 0.4.
+  np.testing.assert_allclose(np.hypot(*trace[0][1][1]), 0.24, atol=TOL)
+
+
+def test_a_dash_from_above_top_speed_is_clipped_to_the_speed_cap():
+  env = field()
+  # Stored 0.45 m/cycle (as noise can leave it) + 0.6 is clipped to 1.0; from rest a dash only
+  # tends to 1.0 (1 − 0.4^n), and the transcription must agree all along.
+  server = setup(env, [[0.0, 0.0], [5.0, 5.0]], vel=[[0, 0], [0.45, 0.0]])
+  trace = run(env, server, [act(5, p0=(DASH, 1.0))] * 20)
+  moved = np.diff([5.0] + [pos[1, 0] for pos, _, _ in trace])
+  np.testing.assert_allclose(moved, 1.0, atol=TOL)
+  assert np.hypot(*trace[-1][1][1]) == pytest.approx(0.4, abs=TOL)
+
+
+def test_a_backward_dash():
+  env = field()
+  h = math.radians(-120.0)
+  server = setup(env, [[0.0, 0.0], [5.0, 5.0]], heading=[h])
+  trace = run(env, server, [act(5, p0=(DASH, -1.0))] * 5 + [act(5, p0=(DASH, -0.5))] * 15)
+  along = [(pos[1] - [5.0, 5.0]) @ [math.cos(h), math.sin(h)] for pos, _, _ in trace]
+  np.testing.assert_allclose(along[:5], [-0.6, -1.44, -2.376, -3.3504, -4.34016], atol=TOL)
+  np.testing.assert_allclose(trace[-1][2][0], h, atol=TOL)   # backward: the heading stays
+
+
+@pytest.mark.parametrize("speed,moment,expected_deg", [
+    (0.0, 1.0, 180.0), (0.0, 0.5, 90.0), (0.0, -0.25, -45.0),
+    (0.2, 0.5, 90.0 / (1 + 5 * 0.2)), (0.2, -1.0, -180.0 / 2),
+    (0.4, 1.0, 180.0 / 3), (0.4, 0.5, 90.0 / 3)])
+def test_turns_are_slowed_by_the_stored_speed(speed, moment, expected_deg):
+  env = field()
+  server = setup(env, [[0.0, 0.0], [5.0, 5.0]], vel=[[0, 0], [0.6 * speed, -0.8 * speed]],
+                 heading=[0.3])
+  trace = run(env, server, [act(5, p0=(TURN, 0.0, moment))] * 20)
+  turned = math.degrees(wrap(trace[0][2][0] - 0.3))
+  assert (turned - expected_deg + 180) % 360 - 180 == pytest.approx(0.0, abs=1e-7)
+
+
+def test_turning_while_coasting_and_dashing():
+  env = field()
+  server = setup(env, [[0.0, 0.0], [5.0, 5.0]], vel=[[0, 0], [0.3, 0.2]])
+  actions = [act(5, p0=(DASH, 1.0)), act(5, p0=(TURN, 0.0, 0.4)), act(5, p0=(DASH, 0.8)),
+             act(5, p0=(TURN, 0.0, -1.0)), act(5, p0=(DASH, -0.3)),
+             act(5, p0=(TURN, 0.0, 0.1))] * 4
+  run(env, server, actions)
+
+
+def test_the_neck_turns_with_any_command_and_stays_within_90_degrees():
+  env = field()
+  server = setup(env, [[0.0, 0.0], [5.0, 5.0]], neck=[0.2])
+  actions = [act(5, p0=(TURN, 0.0, 0.5, 0.3)), act(5, p0=(DASH, 1.0, 0.0, 0.3)),
+             act(5, p0=(NONE, 0.0, 0.0, 0.3)), act(5, p0=(TURN, 0.0, -0.3, -1.0)),
+             act(5, p0=(KICK, 1.0, 0.0, 0.1))] * 4
+  trace = run(env, server, actions)
+  del trace
+  necks = env.physics.necks()
+  assert abs(necks[0]) <= math.pi / 2 + TOL
+  # Three +54° neck turns from 0.2 rad reach the 90° stop.
+  env2 = field()
+  server2 = setup(env2, [[0.0, 0.0], [5.0, 5.0]], neck=[0.2])
+  run(env2, server2, [act(5, p0=(NONE, 0.0, 0.0, 0.3))] * 3)
+  assert env2.physics.necks()[0] == pytest.approx(math.pi / 2, abs=TOL)
+
+
+def test_two_players_running_into_each_other():
+  env = field()
+  # 1.6 m apart head on, both dash at power 40: 0.24 m, then 0.336 m, so they meet in cycle 2.
+  server = setup(env, [[0.0, 0.0], [-0.8, 5.0], [0.8, 5.0]], heading=[0.0, math.pi])
+  trace = run(env, server, [act(5, p0=(DASH, 0.4), p1=(DASH, 0.4))] * 20)
+  gaps = [np.hypot(*(pos[1] - pos[2])) for pos, _, _ in trace]
+  assert gaps[0] == pytest.approx(1.12, abs=TOL)
+  np.testing.assert_allclose(gaps[1:], 0.6, atol=TOL)     # split to touching, every cycle
+  # Both bounce: each stored velocity 0.336·0.4 along its heading, × −0.1.
+  np.testing.assert_allclose(trace[1][1][1], [-0.01344, 0.0], atol=TOL)
+  np.testing.assert_allclose(trace[1][1][2], [0.01344, 0.0], atol=TOL)
+  # Pushing evenly, the pair stays put at ±0.3 m.
+  np.testing.assert_allclose(trace[-1][0][1:3, 0], [-0.3, 0.3], atol=TOL)
+
+
+def test_two_players_at_full_dash_swap_sides_as_only_end_positions_count():
+  env = field()
+  # Split to ±0.3 m in cycle 1, each then moves 0.6 − 0.024 = 0.576 m and ends past the other:
+  # the split then pushes each on to the other's side.
+  server = setup(env, [[0.0, 0.0], [-0.8, 5.0], [0.8, 5.0]], heading=[0.0, math.pi])
+  trace = run(env, server, [act(5, p0=(DASH, 1.0), p1=(DASH, 1.0))] * 20)
+  np.testing.assert_allclose(trace[0][0][1:3, 0], [-0.3, 0.3], atol=TOL)
+  np.testing.assert_allclose(trace[1][0][1:3, 0], [0.3, -0.3], atol=TOL)
+  assert trace[-1][0][1][0] > 10 and trace[-1][0][2][0] < -10
+
+
+def test_two_players_meeting_off_line_are_split_sideways_and_slide_past():
+  env = field()
+  server = setup(env, [[0.0, 0.0], [-0.8, 5.0], [0.8, 5.2]], heading=[0.0, math.pi])
+  trace = run(env, server, [act(5, p0=(DASH, 1.0), p1=(DASH, 1.0))] * 20)
+  assert np.hypot(*(trace[0][0][1] - trace[0][0][2])) == pytest.approx(0.6, abs=TOL)
+  assert trace[-1][0][1][0] > 10 and trace[-1][0][2][0] < -10
+
+
+
+
+
+def test_a_taker_runs_into_a_standing_keeper_stops_dead_then_pushes_him():
+  env = field()
+  # Taker 0 (player 3) runs flat out (stored 0.4 m/cycle) at keeper 0, standing 1.2 m ahead.
+  server = setup(env, [[0.0, 30.0], [11.2, 5.0], [60, 60], [50, 60], [10.0, 5.0]],
+                 vel=[[0, 0], [0, 0], [0, 0], [0, 0], [0.4, 0.0]], heading=[0, 0, 0, 0])
+  trace = run(env, server, [act(5, p3=(DASH, 1.0))] * 20)
+  # Cycle 1: the taker moves 1.0 m to 0.2 m from the keeper's centre; the pair is split to
+  # 0.3 m either side of the midpoint 11.1, and the taker's stored 0.4 becomes −0.04.
+  np.testing.assert_allclose(trace[0][0][4], [10.8, 5.0], atol=TOL)
+  np.testing.assert_allclose(trace[0][0][1], [11.4, 5.0], atol=TOL)
+  np.testing.assert_allclose(trace[0][1][4], [-0.1 * 0.4 * 1.0, 0.0], atol=TOL)
+  np.testing.assert_allclose(trace[0][1][1], [0.0, 0.0], atol=TOL)
+  # Dashing on, the taker moves a_n = 0.6 − 0.04·a_(n−1), and the split moves both by a_n / 2;
+  # the keeper's own velocity stays 0.  So the push tends to 0.3 / 1.04 = 0.2885 m/cycle, and the
+  # error shrinks by 0.04 a cycle: below 0.3·0.04^4 < 1e-5 from the fifth cycle on.
+  keeper_x = [pos[1, 0] for pos, _, _ in trace]
+  push = np.diff(keeper_x)
+  np.testing.assert_allclose(push[4:], 0.3 / 1.04, atol=1e-5)
+  assert 0.28 < push[-1] < 0.30
+  gap = [pos[1, 0] - pos[4, 0] for pos, _, _ in trace]
+  np.testing.assert_allclose(gap, 0.6, atol=TOL)
+
+
+def test_a_ball_kicked_into_a_player_bounces_back():
+  env = field()
+  # Kicked from 0.5 m (f = 1 − 0.25·0.115/0.7), the ball is at 3.089 then 5.523 m; keeper 1
+  # at (5.7, 0.1) is hit in cycle 2.
+  server = setup(env, [[0.5, 0.0], [0.0, 0.0], [5.7, 0.1]])
+  trace = run(env, server, [act(5, p0=(KICK, 1.0, 0.0))] + idle_for(5, 19))
+  ball, keeper = trace[1][0][0], trace[1][0][2]
+  assert np.hypot(*(ball - keeper)) == pytest.approx(0.385, abs=TOL)
+  assert trace[1][1][0][0] < 0                        # the ball's velocity × −0.1
+  assert server.collided == [] and env.physics.collisions == 0   # later cycles: apart
+  assert trace[1][0][2][0] > 5.7                      # the keeper was pushed
+
+
+def test_a_ball_passes_through_a_player_between_two_cycles():
+  env = field()
+  # The ball is at 3.085 m after one cycle and 5.623 m after two; a keeper at 4.35 m is
+  # 1.27 m from both end positions, so nothing collides although the path crosses him.
+  server = setup(env, [[0.385, 0.0], [0.0, 0.0], [4.35, 0.0]])
+  trace = run(env, server, [act(5, p0=(KICK, 1.0, 0.0))] + idle_for(5, 9))
+  rolled = [pos[0, 0] - 0.385 for pos, _, _ in trace]
+  np.testing.assert_allclose(rolled[:4], [2.7, 5.238, 7.62372, 9.866297], atol=TOL)
+  np.testing.assert_allclose(trace[-1][0][2], [4.35, 0.0], atol=0)
+
+
+@pytest.mark.parametrize("distance,moves", [(1.08, True), (1.085, True), (1.0851, False),
+                                            (1.5, False)])
+def test_a_kick_out_of_reach_does_nothing(distance, moves):
+  env = field()
+  server = setup(env, [[0.0, distance], [0.0, 0.0]], heading=[math.pi / 2])
+  trace = run(env, server, [act(5, p0=(KICK, 1.0, 0.0))] * 3 + idle_for(5, 5))
+  assert (np.hypot(*trace[0][1][0]) > 1.0) == moves
+  if not moves:
+    np.testing.assert_array_equal(trace[-1][0][0], [0.0, distance])
+
+
+def test_a_negative_kick_kicks_opposite():
+  env = field()
+  # Ball at the left of a body facing +x; power −1 at direction −90° sends it to +y, as
+  # power +1 at +90° does.
+  start = [[0.0, 0.5], [0.0, 0.0]]
+  server = setup(env, start)
+  negative = run(env, server, [act(5, p0=(KICK, -1.0, -0.5))] + idle_for(5, 9))
+  env2 = field()
+  server2 = setup(env2, start)
+  positive = run(env2, server2, [act(5, p0=(KICK, 1.0, 0.5))] + idle_for(5, 9))
+  for (p, v, _), (q, w, _) in zip(negative, positive):
+    np.testing.assert_allclose(p, q, atol=TOL)
+    np.testing.assert_allclose(v, w, atol=TOL)
+  f = 1 - 0.25 * 90 / 180 - 0.25 * 0.115 / 0.7
+  np.testing.assert_allclose(negative[0][0][0], [0.0, 0.5 + 2.7 * f], atol=TOL)
+
+
+def test_two_kicks_add_up_before_the_clip():
+  env = field()
+  # Two keepers either side kick the ball the same way: 2 × 2.7·f is clipped to 2.7.
+  server = setup(env, [[0.0, 0.0], [-0.5, 0.0], [0.5, 0.0]], heading=[0.0, math.pi])
+  trace = run(env, server, [act(5, p0=(KICK, 1.0, 0.5), p1=(KICK, 1.0, -0.5))] + idle_for(5, 5))
+  np.testing.assert_allclose(trace[0][1][0], [0.0, 2.7 * 0.94], atol=TOL)
+
+
+def test_a_crowd_of_overlaps_is_split_like_the_server():
+  env = field(keepers=5, takers=4)
+  rng = np.random.default_rng(0)
+  pos = rng.uniform(-1.0, 1.0, (10, 2))
+  vel = np.vstack([[0.5, -0.3], rng.uniform(-0.3, 0.3, (9, 2))])
+  server = setup(env, pos, vel, heading=rng.uniform(-3, 3, 9))
+  run(env, server, [act(9, **{f"p{i}": (DASH, 1.0) for i in range(9)})] * 20)
+
+
+def random_action(rng, server):
+  """Random commands, biased to kick when the ball is in reach and to use full power."""
+  players = len(server.heading)
+  action = tasks.no_op(players)
+  for i in range(players):
+    reach = math.hypot(server.pos[0][0] - server.pos[i + 1][0],
+                       server.pos[0][1] - server.pos[i + 1][1]) <= KICKABLE
+    action["command"][i] = KICK if reach and rng.random() < 0.6 else rng.integers(0, 4)
+    for key in ("power", "direction", "neck"):
+      action[key][i] = rng.choice([-1.0, 1.0]) if rng.random() < 0.2 else rng.uniform(-1, 1)
+  return action
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_random_states_and_commands_match_the_transcription(seed):
+  """Each cycle from the env's own state: a split leaves pairs exactly touching, so a 1e-16
+  difference can decide whether they overlap in the next cycle, and free-running copies of
+  a crowd would part for that reason alone."""
+  rng = np.random.default_rng(seed)
+  keepers, takers = int(rng.integers(2, 6)), int(rng.integers(1, 5))
+  env = field(keepers, takers)
+  n = keepers + takers
+  kicks = collisions = 0
+  for _ in range(8):
+    # Start apart (a ball inside a player would not be a server state), in a 6 m box.
+    while True:
+      pos = rng.uniform(-3.0, 3.0, (n + 1, 2))
+      d = np.hypot(*(pos[:, None] - pos[None]).transpose(2, 0, 1))
+      reach = np.full((n + 1, n + 1), 0.6)
+      reach[0, :] = reach[:, 0] = 0.385
+      if (d[np.triu_indices(n + 1, 1)] >= reach[np.triu_indices(n + 1, 1)]).all():
+        break
+    vel = np.vstack([rng.uniform(-1.8, 1.8, (1, 2)), rng.uniform(-0.28, 0.28, (n, 2))])
+    setup(env, pos, vel, rng.uniform(-math.pi, math.pi, n),
+          rng.uniform(-math.pi / 2, math.pi / 2, n))
+    for _ in range(20):
+      server = Server.of(env)
+      action = random_action(rng, server)
+      kicks += sum(1 for i in range(n) if action["command"][i] == KICK and math.hypot(
+          server.pos[0][0] - server.pos[i + 1][0], server.pos[0][1] - server.pos[i + 1][1])
+                   <= KICKABLE)
+      run(env, server, [action])
+      collisions += bool(server.collided)
+  assert kicks > 0 and collisions > 0            # the fuzz reached kicks and collisions

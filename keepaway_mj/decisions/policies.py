@@ -10,8 +10,11 @@ from numba import njit
 from keepaway_mj import params
 from keepaway_mj.decisions import pass_evaluation, state_variables
 from keepaway_mj.decisions.pass_evaluation import PassEvaluator
+from keepaway_mj.registry import Registry
 
 F = params.FRAMEWORK
+# The benchmark policies; those tagged "figure7" are the paper's Figure-7 lines.
+POLICIES = Registry("policy")
 
 
 class DecisionPolicy:
@@ -31,6 +34,7 @@ class DecisionPolicy:
     """Called once when an episode ends, after its last cycle."""
 
 
+@POLICIES.add("hold", label="Always Hold", tags=("figure7",))
 class Hold(DecisionPolicy):
   """Always HoldBall."""
 
@@ -41,6 +45,7 @@ class Hold(DecisionPolicy):
     return 0
 
 
+@POLICIES.add("random", label="Random", tags=("figure7",))
 class Random(DecisionPolicy):
   """HoldBall or PassBall(f), uniformly at random at each decision."""
 
@@ -86,23 +91,7 @@ def _indices(part: slice) -> np.ndarray:
   return np.arange(part.start, part.stop)
 
 
-class HandCoded2005(DecisionPolicy):
-  """The 2005 framework's rule.
-
-  dist(K1,T1) > 5 m: hold.  Else score each teammate i as 4·min_j dist(Ki,Tj) +
-  min_j ang(Ki,K1,Tj) (metres plus degrees) and pass to the best if it exceeds 90.
-  """
-
-  def __init__(self, keepers: int, takers: int, seed=None):
-    del seed
-    L = state_variables.Layout(keepers, takers)
-    self._args = (L.k1_t1, _indices(L.mate_open), _indices(L.mate_angle),
-                  F.hand2005_hold_range, F.hand2005_dist_weight, F.hand2005_threshold)
-
-  def decide(self, state, forward, cycle):
-    return _hand2005(state, *self._args)
-
-
+@POLICIES.add("hand", label="Hand-coded (2001)", tags=("figure7",))
 class HandCoded2001(DecisionPolicy):
   """The 2001 paper's rule.
 
@@ -125,11 +114,24 @@ class HandCoded2001(DecisionPolicy):
     return _hand2001(state, *self._args)
 
 
-POLICIES = {"hold": Hold, "random": Random, "hand": HandCoded2001, "hand-2005": HandCoded2005}
+@POLICIES.add("hand-2005", label="Hand-coded (2005 rule)")
+class HandCoded2005(DecisionPolicy):
+  """The 2005 framework's rule.
+
+  dist(K1,T1) > 5 m: hold.  Else score each teammate i as 4·min_j dist(Ki,Tj) +
+  min_j ang(Ki,K1,Tj) (metres plus degrees) and pass to the best if it exceeds 90.
+  """
+
+  def __init__(self, keepers: int, takers: int, seed=None):
+    del seed
+    L = state_variables.Layout(keepers, takers)
+    self._args = (L.k1_t1, _indices(L.mate_open), _indices(L.mate_angle),
+                  F.hand2005_hold_range, F.hand2005_dist_weight, F.hand2005_threshold)
+
+  def decide(self, state, forward, cycle):
+    return _hand2005(state, *self._args)
 
 
 def make(name: str, keepers: int, takers: int, seed=None) -> DecisionPolicy:
-  """A benchmark policy by name: hold, random, hand or hand-2005."""
-  if name not in POLICIES:
-    raise ValueError(f"unknown policy {name!r}; known: {', '.join(POLICIES)}")
+  """A benchmark policy by its name in `POLICIES`."""
   return POLICIES[name](keepers, takers, seed)

@@ -7,18 +7,28 @@ so each of the n active tiles of the updated action moves by α·δ/n and the ac
 value moves by exactly α·δ (less any hash collisions within the state's tiles).
 """
 
+import inspect
 import json
 
 import numpy as np
 
 from keepaway_mj.decisions.policies import DecisionPolicy
+from keepaway_mj.registry import Registry
 from keepaway_mj.tilecoding import update, values
+
+LEARNERS = Registry("learner")
+# Settings a learner may take; each learner's constructor holds its own defaults for them.
+OPTIONS = ("alpha", "gamma", "epsilon", "lam", "counter")
+
+
+def defaults(learner_class) -> dict:
+  """The learner's default for each of `OPTIONS` it takes, read from its constructor."""
+  parameters = inspect.signature(learner_class).parameters
+  return {name: parameters[name].default for name in OPTIONS if name in parameters}
 
 
 class TileLearner(DecisionPolicy):
   """Per-forward action values over a `TileCoder`, chosen ε-greedily with random tie-breaks."""
-
-  kind = "base"
 
   def __init__(self, keepers: int, coder, alpha: float, gamma: float, epsilon: float,
                seed=None, learn: bool = True):

@@ -24,16 +24,15 @@ discounted.
 
 import numpy as np
 
-from keepaway_mj.learning.base import TileLearner
+from keepaway_mj.learning.base import LEARNERS, TileLearner
 
 
 COUNTERS = ("cycles", "paper")
 
 
+@LEARNERS.add("q", label="Q-learning (the paper's)")
 class QLearner(TileLearner):
   """Per-forward SMDP Q-learning with hashed tile coding (the paper's algorithm)."""
-
-  kind = "q"
 
   def __init__(self, keepers, coder, alpha=0.125, gamma=0.99, epsilon=0.0, seed=None, learn=True,
                counter="cycles"):

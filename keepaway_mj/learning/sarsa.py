@@ -9,16 +9,15 @@ one-step SMDP Sarsa.
 
 import numpy as np
 
-from keepaway_mj.learning.base import TileLearner
+from keepaway_mj.learning.base import LEARNERS, TileLearner
 from keepaway_mj.tilecoding import update
 
 MIN_TRACE = 0.01
 
 
+@LEARNERS.add("sarsa", label="SMDP Sarsa(λ) (the 2005 framework's)")
 class SarsaLearner(TileLearner):
   """Per-forward SMDP Sarsa(λ) with hashed tile coding."""
-
-  kind = "sarsa"
 
   def __init__(self, keepers, coder, alpha=0.125, gamma=1.0, epsilon=0.01, lam=0.0, seed=None,
                learn=True):

@@ -15,6 +15,7 @@ from dm_env import specs
 from numba import njit
 
 from keepaway_mj import field, params
+from keepaway_mj.registry import Registry
 from keepaway_mj.tasks.coach import CornerStart, Referee
 from keepaway_mj.tasks.physics import Physics
 from keepaway_mj.tasks.vision import VISIONS, observation_spec
@@ -25,11 +26,11 @@ _NO_NOISE = np.empty((0, 2))
 
 DEFAULTS = dict(keepers=3, takers=2, region=params.COACH.region, vision="full",
                 noise=True, seed=None, time_limit=math.inf)
-TASKS = {
+TASKS = Registry("task", {
     "keepaway_3v2": {},
     "keepaway_3v2_limited": {"vision": "limited"},
     "keepaway_4v3": {"keepers": 4, "takers": 3, "region": 25.0},
-}
+})
 
 
 @njit(cache=True)

@@ -12,10 +12,11 @@ import argparse
 import time
 
 import keepaway_mj  # noqa: F401  (headless MUJOCO_GL)
-from keepaway_mj import params, tasks
+from keepaway_mj import params, seeding, tasks
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.experiments.runner import Runner
+from keepaway_mj.tasks.vision import VISIONS
 
 
 def runner_rate(env, team, cycles):
@@ -60,14 +61,15 @@ def breakdown(env, team, cycles):
 
 def main():
   p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-  p.add_argument("--policy", default="hand", choices=sorted(policies.POLICIES))
-  p.add_argument("--vision", default="full", choices=["full", "limited"])
+  p.add_argument("--policy", default="hand", choices=policies.POLICIES)
+  p.add_argument("--vision", default="full", choices=VISIONS)
   p.add_argument("--cycles", type=int, default=30000)
   p.add_argument("--repeats", type=int, default=3)
   args = p.parse_args()
   env = tasks.load(vision=args.vision, seed=0)
   team = Team(env.task.keepers, env.task.takers, env.task.config["region"],
-              policies.make(args.policy, env.task.keepers, env.task.takers, seed=0))
+              policies.make(args.policy, env.task.keepers, env.task.takers,
+                            seed=seeding.derive(0, "policy")))
   runner_rate(env, team, 500)            # compile the numba kernels outside the timing
   rate = max(runner_rate(env, team, args.cycles) for _ in range(args.repeats))
   act, task, physics = breakdown(env, team, args.cycles)

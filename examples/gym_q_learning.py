@@ -13,6 +13,7 @@ import gymnasium
 import numpy as np
 
 import keepaway_mj  # noqa: F401  (registers keepaway_mj/Keepaway-v0)
+from keepaway_mj import seeding
 from keepaway_mj.learning import tilings
 from keepaway_mj.learning.q_learning import QLearner
 
@@ -24,7 +25,8 @@ def main():
   p.add_argument("--alpha", type=float, default=0.25)
   args = p.parse_args()
   env = gymnasium.make("keepaway_mj/Keepaway-v0")
-  learner = QLearner(3, tilings.preset("2001"), alpha=args.alpha, gamma=0.99, seed=args.seed)
+  learner = QLearner(3, tilings.preset("2001"), alpha=args.alpha,
+                     seed=seeding.derive(args.seed, "learner"))
   durations, played = [], 0.0
   obs, info = env.reset(seed=args.seed)
   while played < args.hours * 3600:

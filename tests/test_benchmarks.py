@@ -8,13 +8,14 @@ import numpy as np
 import pytest
 
 from keepaway_mj.decisions.pass_evaluation import PassEvaluator
+from keepaway_mj.decisions.policies import POLICIES
 from keepaway_mj.experiments import benchmarks
 
 
 @pytest.fixture(scope="module")
 def results(tmp_path_factory):
   out = tmp_path_factory.mktemp("bench")
-  return out, benchmarks.run(out, episodes=60, seed=3)
+  return out, benchmarks.run(benchmarks.BenchmarksConfig(episodes=60, seed=3, out=str(out)))
 
 
 def test_hand_coded_beats_hold(results):
@@ -26,7 +27,7 @@ def test_hand_coded_beats_hold(results):
 def test_json_schema(results):
   out, r = results
   data = json.loads((out / "benchmarks.json").read_text())
-  assert list(data) == list(benchmarks.POLICIES)
+  assert list(data) == list(POLICIES)
   for name, entry in data.items():
     for key in ("mean_s", "ci95_s", "median_s", "episodes", "taken_fraction", "durations_s"):
       assert key in entry, (name, key)

@@ -230,12 +230,12 @@ def test_figure7_refuses_a_folder_with_other_settings(small_run, tmp_path):
   out, _, _ = small_run
   shutil.copytree(out, tmp_path / "alpha_1_32")
   with pytest.raises(ValueError, match="other settings"):
-    figure7.run(tmp_path, hours=0.08)
+    figure7.run(figure7.Figure7Config(hours=0.08, out=str(tmp_path)))
 
 
 def test_figure7_writes_its_folder(tmp_path):
   from keepaway_mj.experiments import figure7
-  result = figure7.run(tmp_path, hours=0.03, bench_episodes=20)
+  result = figure7.run(figure7.Figure7Config(hours=0.03, bench_episodes=20, out=str(tmp_path)))
   assert set(result["runs"]) == {figure7.run_name(r) for r in figure7.RUNS}
   for name, run in result["runs"].items():
     assert (tmp_path / name / "curve.csv").exists() and (tmp_path / name / "greedy").is_dir()
@@ -249,10 +249,10 @@ def test_hours_bar_stops_at_its_total():
   # A run's last episode ends past the requested hours; the bar must not overshoot (tqdm warns).
   import io
   import warnings
-  import train
+  from keepaway_mj.cli import hours_bar
   with warnings.catch_warnings():
     warnings.simplefilter("error")
-    with train.hours_bar(1.0, 2, file=io.StringIO()) as bar:
+    with hours_bar(1.0, 2, file=io.StringIO()) as bar:
       bar.update(0.7)
       bar.update(0.7)
       assert bar.n == pytest.approx(1.0)

@@ -84,8 +84,8 @@ def test_td0_discounts_by_the_cycles_between_decision_steps():
 @pytest.fixture(scope="module")
 def small(tmp_path_factory):
   out = tmp_path_factory.mktemp("pe")
-  config = pe.EvalConfig(decision_steps=8000, test_steps=2000, processes=2)
-  return out, pe.run(config, out)
+  config = pe.EvalConfig(decision_steps=8000, test_steps=2000, processes=2, out=str(out))
+  return out, pe.run(config)
 
 
 def test_a_small_run_writes_everything_and_beats_the_constant(small):

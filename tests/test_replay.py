@@ -13,7 +13,8 @@ def rows_by_entity(path):
 
 
 def test_recording_has_the_field_players_ball_and_decisions(tmp_path):
-  path = replay.record("hand", 2, seed=4, path=tmp_path / "r.rrd", vision="limited")
+  path = replay.record(replay.ReplayConfig(policy="hand", episodes=2, seed=4, rerun=str(tmp_path / "r.rrd"),
+                                            vision="limited"))
   cycles = sum(e.cycles for e in benchmarks.evaluate("hand", 2, seed=4, vision="limited"))
   rows = rows_by_entity(path)
   for entity in ("/field/ball", "/field/keepers", "/field/takers", "/field/headings",
@@ -26,14 +27,15 @@ def test_recording_has_the_field_players_ball_and_decisions(tmp_path):
 
 
 def test_full_vision_has_no_view_cones(tmp_path):
-  path = replay.record("hold", 1, seed=4, path=tmp_path / "r.rrd")
+  path = replay.record(replay.ReplayConfig(policy="hold", episodes=1, seed=4,
+                                            rerun=str(tmp_path / "r.rrd")))
   assert "/field/view_cones" not in rows_by_entity(path)
 
 
 def test_replay_needs_an_rrd_path(tmp_path):
   import pytest
   with pytest.raises(ValueError, match=".rrd"):
-    replay.record("hand", 1, seed=0, path=tmp_path / "r.txt")
+    replay.record(replay.ReplayConfig(episodes=1, rerun=str(tmp_path / "r.txt")))
 
 
 def test_a_learning_recording_has_action_values_decisions_and_the_curve(tmp_path):

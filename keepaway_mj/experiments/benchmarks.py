@@ -1,25 +1,33 @@
-"""The paper's benchmark policies, evaluated: Hold, Random, Hand-coded (2001) and the 2005 rule.
+"""The benchmark policies evaluated: every policy in `decisions.policies.POLICIES`.
 
 Every policy plays the same seeded starts.  Writes `benchmarks.json`, `histograms.png`
 (the paper's Figure 8), one `.kwy` log per policy and `config.json` to the results folder.
 """
 
+import dataclasses
 import math
 import pathlib
 
 import numpy as np
 
-from keepaway_mj import atomic, tasks
+from keepaway_mj import atomic, seeding, tasks
+from keepaway_mj.configs import TaskConfig, option
 from keepaway_mj.decisions import policies
+from keepaway_mj.decisions.policies import POLICIES
 from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.experiments.recorders import Durations, KwyLog
 from keepaway_mj.experiments.runner import Runner
 
-POLICIES = ("hold", "random", "hand", "hand-2005")
-LABELS = {"hold": "Always Hold", "random": "Random", "hand": "Hand-coded (2001)",
-          "hand-2005": "Hand-coded (2005 rule)"}
 # Figure 8 gives no bins; ours are 1 s wide up to 30 s, the same for every panel.
 BINS_S = np.arange(0.0, 31.0, 1.0)
+
+
+@dataclasses.dataclass(frozen=True)
+class BenchmarksConfig(TaskConfig):
+  """An evaluation of every registered benchmark policy on the same seeded starts."""
+
+  episodes: int = option(500, "episodes per policy", positive=True)
+  out: str = option("results/benchmarks", "the results folder")
 
 
 def summarize(ends) -> dict:
@@ -39,7 +47,7 @@ def evaluate(policy: str, episodes: int, seed: int, progress=None, recorders=(),
   env = tasks.load(seed=seed, **task)
   t = env.task
   team = Team(t.keepers, t.takers, t.config["region"],
-              policies.make(policy, t.keepers, t.takers, seed=seed + 1))
+              policies.make(policy, t.keepers, t.takers, seed=seeding.derive(seed, "policy")))
   durations = Durations()
   Runner(env, team, [durations, *recorders]).run(episodes, progress)
   return durations.ends
@@ -58,7 +66,7 @@ def plot_histograms(results: dict, path) -> None:
     ax.hist(durations, bins=BINS_S, weights=np.full(len(durations), 1 / len(durations)),
             color="tab:blue", edgecolor="white")
     ax.axvline(r["mean_s"], color="black", linestyle="--", linewidth=1)
-    ax.set_title(f"{LABELS.get(name, name)}: mean {r['mean_s']:.2f} ± {r['ci95_s']:.2f} s, "
+    ax.set_title(f"{POLICIES.label(name)}: mean {r['mean_s']:.2f} ± {r['ci95_s']:.2f} s, "
                  f"{r['taken_fraction']:.0%} taken", fontsize=9)
     ax.set_ylabel("fraction")
   np.atleast_1d(axes)[-1].set_xlabel("episode length (s of simulated time; last bin ≥ 29 s)")
@@ -72,24 +80,25 @@ def table(results: dict) -> str:
   lines = [f"{'policy':24s} {'mean s':>7s} {'±95%':>6s} {'median':>7s} {'taken':>6s} {'out':>5s} "
            f"{'episodes':>8s}"]
   for name, r in results.items():
-    lines.append(f"{LABELS.get(name, name):24s} {r['mean_s']:7.2f} {r['ci95_s']:6.2f} "
+    lines.append(f"{POLICIES.label(name):24s} {r['mean_s']:7.2f} {r['ci95_s']:6.2f} "
                  f"{r['median_s']:7.2f} {r['taken_fraction']:6.0%} {r['out_fraction']:5.0%} "
                  f"{r['episodes']:8d}")
   return "\n".join(lines)
 
 
-def run(out, episodes: int, seed: int, policy_names=POLICIES, progress=None, **task) -> dict:
-  """Evaluates each policy and writes the results folder `out`; returns the results."""
-  out = pathlib.Path(out)
-  atomic.write_json(out / "config.json", {"experiment": "benchmarks", "episodes": episodes,
-                                          "seed": seed, "policies": list(policy_names),
-                                          "task": tasks.load(seed=seed, **task).task.config})
+def run(config: BenchmarksConfig, progress=None) -> dict:
+  """Evaluates each policy and writes the results folder `config.out`; returns the results."""
+  config.check()
+  out, task = pathlib.Path(config.out), config.task()
+  atomic.write_json(out / "config.json", {
+      "experiment": "benchmarks", "episodes": config.episodes, "seed": config.seed,
+      "policies": list(POLICIES), "task": tasks.load(seed=config.seed, **task).task.config})
   results = {}
-  for name in policy_names:
+  for name in POLICIES:
     if progress is not None:
       progress.set_description(name)
     log = KwyLog(out / f"{name}.kwy")
-    results[name] = summarize(evaluate(name, episodes, seed, progress, [log], **task))
+    results[name] = summarize(evaluate(name, config.episodes, config.seed, progress, [log], **task))
     log.close()
   atomic.write_json(out / "benchmarks.json", results)
   plot_histograms(results, out / "histograms.png")

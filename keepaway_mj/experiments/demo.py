@@ -1,16 +1,28 @@
-"""A short demo: a few episodes of the hand-coded keepers against the takers, with their durations."""
+"""A short demo: a few episodes of a benchmark policy against the takers, with their durations."""
 
+import dataclasses
 import time
 
+from keepaway_mj.configs import TaskConfig, option
+from keepaway_mj.decisions.policies import POLICIES
 from keepaway_mj.experiments import benchmarks
 
 
-def main(episodes: int, seed: int, policy: str = "hand", **task_overrides) -> None:
-  """Plays `episodes` episodes and prints one line per episode."""
+@dataclasses.dataclass(frozen=True)
+class DemoConfig(TaskConfig):
+  """A few episodes of one benchmark policy."""
+
+  episodes: int = option(5, "episodes to play", positive=True)
+  policy: str = option("hand", "the keepers' policy", choices=POLICIES)
+
+
+def run(config: DemoConfig) -> None:
+  """Plays the episodes and prints one line per episode."""
+  config.check()
   start = time.perf_counter()
-  ends = benchmarks.evaluate(policy, episodes, seed, **task_overrides)
+  ends = benchmarks.evaluate(config.policy, config.episodes, config.seed, **config.task())
   wall = time.perf_counter() - start
   for e in ends:
     print(f"episode {e.episode:3d}  {e.duration_s:6.1f} s  ({e.reason})")
   simulated = sum(e.duration_s for e in ends)
-  print(f"{len(ends)} episodes of {policy!r}, {simulated:.1f} simulated s in {wall:.2f} wall s")
+  print(f"{len(ends)} episodes of {config.policy!r}, {simulated:.1f} simulated s in {wall:.2f} wall s")

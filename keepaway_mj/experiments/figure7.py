@@ -1,21 +1,43 @@
 """The paper's Figure 7: five learning runs in parallel, against the benchmark policies.
 
 Four learning rates around the paper's best and one run at 1/8 with 1% forced random
-actions, all with full 360° noise-free vision (Section 6).  The benchmarks (Always
-Hold, Random, Hand-coded) are estimated separately in the same setting, and each run's
-final policy is evaluated greedily.  Everything goes into one results folder.
+actions, all with full 360° noise-free vision (Section 6).  The benchmarks (the
+policies tagged "figure7") are estimated separately in the same setting, and each
+run's final policy is evaluated greedily.  Everything goes into one results folder.
 """
 
+import dataclasses
 import multiprocessing
 import pathlib
 
-from keepaway_mj import atomic
+from keepaway_mj import atomic, seeding
+from keepaway_mj.configs import Config, option, seed_option
+from keepaway_mj.decisions.policies import POLICIES
 from keepaway_mj.experiments import benchmarks, learning
 
 RUNS = ({"alpha": 1 / 32}, {"alpha": 1 / 16}, {"alpha": 1 / 8}, {"alpha": 1 / 4},
         {"alpha": 1 / 8, "epsilon": 0.01})
-BENCHMARKS = ("hold", "random", "hand")
-GREEDY_EPISODES = 300       # greedy evaluation of each run's final policy
+BENCHMARKS = POLICIES.tagged("figure7")
+LINE_STYLES = (":", "--", "-.", "-")      # one per benchmark line, in BENCHMARKS order
+
+
+@dataclasses.dataclass(frozen=True)
+class Figure7Config(Config):
+  """The main job: the five learning runs of `RUNS` and the benchmarks, in one folder."""
+
+  hours: float = option(15.0, "simulated hours per run", positive=True)
+  seed: int = seed_option()
+  out: str = option("results/figure7", "the results folder")
+  processes: int = option(5, "worker processes", positive=True)
+  bench_episodes: int = option(500, "episodes per benchmark policy", positive=True)
+  greedy_episodes: int = option(300, "greedy episodes of each run's final policy", positive=True)
+  window: int = option(500, "episodes in the plotted moving average", positive=True)
+
+  def learn_configs(self) -> dict:
+    """Each run's LearnConfig by run name, its seed derived from the run's name."""
+    return {run_name(s): learning.LearnConfig(hours=self.hours, vision="full", **s,
+                                              seed=seeding.derive(self.seed, run_name(s)))
+            for s in RUNS}
 
 
 def run_name(settings: dict) -> str:
@@ -24,11 +46,11 @@ def run_name(settings: dict) -> str:
 
 
 def _learn(job):
-  config, out, queue = job
+  config, out, greedy_episodes, queue = job
   progress = _QueueProgress(queue)
   result = learning.run(config, out, resume=(pathlib.Path(out) / "checkpoint.npz").exists(),
                         progress=progress)     # an interrupted job picks up where it stopped
-  result["greedy"] = learning.evaluate(out, GREEDY_EPISODES, seed=config.seed + 7,
+  result["greedy"] = learning.evaluate(out, greedy_episodes, seeding.derive(config.seed, "greedy"),
                                        out=pathlib.Path(out) / "greedy")
   return result
 
@@ -60,10 +82,9 @@ def plot(results: dict, bench: dict, path, window: int) -> None:
     c = r["config"]
     label = f"α = 1/{round(1 / c['alpha'])}" + (f", {c['epsilon']:.0%} random" if c["epsilon"] else "")
     learning.plot_average(ax, rows, window, label)
-  styles = {"hand": ":", "random": "--", "hold": "-."}
-  for name, b in bench.items():
-    ax.axhline(b["mean_s"], color="grey", linestyle=styles.get(name, "-"), linewidth=1,
-               label=f"{benchmarks.LABELS[name]} ({b['mean_s']:.1f} s)")
+  for (name, b), style in zip(bench.items(), LINE_STYLES):
+    ax.axhline(b["mean_s"], color="grey", linestyle=style, linewidth=1,
+               label=f"{POLICIES.label(name)} ({b['mean_s']:.1f} s)")
   ax.set_title("Learning curves (Figure 7): Q-learning, full vision, 3v2 on 20 m", fontsize=10)
   ax.legend(fontsize=7, loc="lower right", ncol=2)
   ax.set_ylim(bottom=0)
@@ -72,28 +93,24 @@ def plot(results: dict, bench: dict, path, window: int) -> None:
   plt.close(fig)
 
 
-def run(out="results/figure7", hours: float = 15.0, seed: int = 0, processes: int = 5,
-        bench_episodes: int = 500, progress=None, **overrides) -> dict:
-  """Runs the five learning runs and the benchmarks; writes `out`; returns its summary."""
-  out = pathlib.Path(out)
-  configs = {}
-  for i, settings in enumerate(RUNS):
-    config = learning.LearnConfig(hours=hours, seed=seed + 100 * i, vision="full",
-                                  **{**overrides, **settings})
-    config.check()
-    configs[run_name(settings)] = config
-  for name, config in configs.items():
+def run(config: Figure7Config, progress=None) -> dict:
+  """Runs the five learning runs and the benchmarks; writes `config.out`; returns its summary."""
+  config.check()
+  out, runs = pathlib.Path(config.out), config.learn_configs()
+  for name, run_config in runs.items():
+    run_config.check()
     checkpoint = out / name / "checkpoint.npz"
     if checkpoint.exists() and learning.config_from_checkpoint(
-        learning.load_checkpoint(checkpoint)) != config:
+        learning.load_checkpoint(checkpoint)) != run_config:
       raise ValueError(f"{out / name} holds a run with other settings; remove it or choose "
                        "another --out")
-  task = next(iter(configs.values())).task()
+  task = next(iter(runs.values())).task()
   with multiprocessing.Manager() as manager:
     queue = manager.Queue()
-    with multiprocessing.get_context("fork").Pool(processes) as pool:
-      learn_jobs = pool.map_async(_learn, [(c, out / name, queue) for name, c in configs.items()])
-      bench_jobs = pool.map_async(_benchmark, [(b, bench_episodes, seed, task, queue)
+    with multiprocessing.get_context("fork").Pool(config.processes) as pool:
+      learn_jobs = pool.map_async(_learn, [(c, out / name, config.greedy_episodes, queue)
+                                           for name, c in runs.items()])
+      bench_jobs = pool.map_async(_benchmark, [(b, config.bench_episodes, config.seed, task, queue)
                                                for b in BENCHMARKS])
       while not (learn_jobs.ready() and bench_jobs.ready()):
         try:
@@ -102,14 +119,15 @@ def run(out="results/figure7", hours: float = 15.0, seed: int = 0, processes: in
           continue
         if progress is not None and kind == "hours":
           progress.update(amount)
-      learned = dict(zip(configs, learn_jobs.get()))
+      learned = dict(zip(runs, learn_jobs.get()))
       bench = dict(bench_jobs.get())
   for name, r in learned.items():
     r["folder"] = str(out / name)
-  plot(learned, bench, out / "learning_curve.png", window=500)
+  plot(learned, bench, out / "learning_curve.png", config.window)
   hand = bench["hand"]["mean_s"]
-  result = {"hours_per_run": hours, "benchmarks": bench,
+  result = {"hours_per_run": config.hours, "benchmarks": bench,
             "runs": {name: {"alpha": r["config"]["alpha"], "epsilon": r["config"]["epsilon"],
+                            "seed": r["config"]["seed"],
                             "final_mean_s": r["final_mean_s"],
                             "first_500_mean_s": r["first_500_mean_s"],
                             "greedy_mean_s": r["greedy"]["mean_s"],
@@ -125,7 +143,7 @@ def run(out="results/figure7", hours: float = 15.0, seed: int = 0, processes: in
 def table(result: dict) -> str:
   """A plain-text table of the runs against the hand-coded benchmark."""
   hand = result["benchmarks"]["hand"]["mean_s"]
-  lines = [f"benchmarks: " + ", ".join(f"{benchmarks.LABELS[k]} {v['mean_s']:.2f} s"
+  lines = ["benchmarks: " + ", ".join(f"{POLICIES.label(k)} {v['mean_s']:.2f} s"
                                         for k, v in result["benchmarks"].items()),
            f"{'run':22s} {'first 500':>9s} {'final':>7s} {'greedy':>14s} {'x hand':>7s} {'hold':>5s}"]
   for name, r in result["runs"].items():

@@ -12,20 +12,21 @@ import csv
 import dataclasses
 import io
 import json
-import math
 import pathlib
 import time
 
 import numpy as np
 
-from keepaway_mj import atomic, params, tasks
+from keepaway_mj import atomic, params, seeding, tasks
+from keepaway_mj.configs import Config, TaskConfig, option, seed_option
 from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.experiments.benchmarks import summarize
 from keepaway_mj.experiments.recorders import Durations
 from keepaway_mj.experiments.runner import Recorder, Runner
+from keepaway_mj.learning import LEARNERS, OPTIONS as LEARNER_OPTIONS
+from keepaway_mj.learning import defaults as learner_defaults
 from keepaway_mj.learning import tilings as tiling_presets
-from keepaway_mj.learning.q_learning import QLearner
-from keepaway_mj.learning.sarsa import SarsaLearner
+from keepaway_mj.learning.q_learning import COUNTERS
 
 CHECKPOINT_VERSION = 1
 CURVE_FIELDS = ("episode", "sim_hours", "duration_s", "end_reason")
@@ -33,51 +34,49 @@ CYCLES_PER_HOUR = round(3600 / params.TIMING.cycle_s)
 
 
 @dataclasses.dataclass(frozen=True)
-class LearnConfig:
-  """Every hyperparameter of a learning run."""
+class LearnConfig(TaskConfig):
+  """Every setting of a learning run.
 
-  hours: float = 15.0             # simulated hours of play
-  learner: str = "q"              # "q" (the paper's) or "sarsa" (the 2005 framework's)
-  alpha: float = 0.125            # per update, shared across the active tiles
-  gamma: float = 0.99             # per cycle (Sarsa: the framework uses 1)
-  epsilon: float = 0.0            # forced random actions
-  lam: float = 0.0                # Sarsa's λ
-  counter: str = "cycles"         # Q-learning's counter: "cycles" or "paper" (see q_learning)
-  tilings: str = "2001"
-  memory: int = tiling_presets.DEFAULT_MEMORY
-  vision: str = "full"
-  keepers: int = 3
-  takers: int = 2
-  region: float = 20.0
-  seed: int = 0
-  checkpoint_minutes: float = 2.0
-  window: int = 1000              # episodes in the final mean and the plotted average
+  Of `LEARNER_OPTIONS`, those left at None take the chosen learner's defaults (its
+  constructor's) when the config is made; one the learner does not take stays None.
+  """
+
+  hours: float = option(15.0, "simulated hours of play", positive=True)
+  learner: str = option("q", "the learner", choices=LEARNERS)
+  alpha: float | None = option(None, "step size per update, shared across the active tiles")
+  gamma: float | None = option(None, "discount per cycle")
+  epsilon: float | None = option(None, "fraction of forced random actions")
+  lam: float | None = option(None, "Sarsa's λ (trace decay)")
+  counter: str | None = option(None, "Q-learning's decision counter: every cycle or the paper's",
+                               choices=COUNTERS)
+  tilings: str = option("2001", "the tile coding preset", choices=tiling_presets.PRESETS)
+  memory: int = option(tiling_presets.DEFAULT_MEMORY, "hashed tiles per action", positive=True)
+  checkpoint_minutes: float = option(2.0, "wall minutes between checkpoints", positive=True)
+  window: int = option(1000, "episodes in the final mean and the plotted average",
+                       positive=True)
+
+  def __post_init__(self):
+    if self.learner in LEARNERS:
+      for name, default in learner_defaults(LEARNERS[self.learner]).items():
+        if getattr(self, name) is None:
+          object.__setattr__(self, name, default)
 
   def check(self) -> None:
-    """Raises ValueError naming the first bad value (the task checks its own)."""
-    if not (isinstance(self.hours, (int, float)) and 0 < self.hours < math.inf):
-      raise ValueError(f"hours must be a positive number, got {self.hours!r}")
-    if self.learner not in ("q", "sarsa"):
-      raise ValueError(f"learner must be 'q' or 'sarsa', got {self.learner!r}")
-    if self.tilings not in tiling_presets.PRESETS:
-      raise ValueError(f"tilings must be one of {tiling_presets.PRESETS}, got {self.tilings!r}")
-    if not self.checkpoint_minutes > 0:
-      raise ValueError(f"checkpoint_minutes must be positive, got {self.checkpoint_minutes!r}")
-    if not (isinstance(self.window, int) and self.window >= 1):
-      raise ValueError(f"window must be a positive integer, got {self.window!r}")
-
-  def task(self) -> dict:
-    return dict(keepers=self.keepers, takers=self.takers, region=self.region, vision=self.vision)
+    """Raises ValueError naming the first bad value (the task and the learner check theirs)."""
+    super().check()
+    takes = learner_defaults(LEARNERS[self.learner])
+    for name in LEARNER_OPTIONS:
+      if name not in takes and getattr(self, name) is not None:
+        raise ValueError(f"{name} does not apply to the {self.learner!r} learner")
 
 
 def make_learner(config: LearnConfig, learn: bool = True):
   """The configured learner, over the configured tile coder."""
   coder = tiling_presets.preset(config.tilings, config.keepers, config.takers, config.memory)
-  common = dict(alpha=config.alpha, gamma=config.gamma, epsilon=config.epsilon if learn else 0.0,
-                seed=config.seed + 1, learn=learn)
-  if config.learner == "q":
-    return QLearner(config.keepers, coder, counter=config.counter, **common)
-  return SarsaLearner(config.keepers, coder, lam=config.lam, **common)
+  learner = LEARNERS[config.learner]
+  settings = {name: getattr(config, name) for name in learner_defaults(learner)}
+  return learner(config.keepers, coder, seed=seeding.derive(config.seed, "learner"), learn=learn,
+                 **settings)
 
 
 class Curve(Recorder):
@@ -109,7 +108,7 @@ def read_curve(path) -> list:
 def save_checkpoint(path, config, learner, env, runner, wall_s) -> None:
   arrays = dict(learner.state())
   arrays.update(version=np.array(CHECKPOINT_VERSION), config=np.array(json.dumps(
-      dataclasses.asdict(config))), learner_kind=np.array(learner.kind),
+      dataclasses.asdict(config))), learner_kind=np.array(config.learner),
       task_random=np.array(json.dumps(env.task.random.bit_generator.state)),
       episodes=np.array(runner.episode), cycles=np.array(runner.total_cycles),
       wall_s=np.array(wall_s))
@@ -250,6 +249,18 @@ def run(config: LearnConfig, out, resume: bool = False, progress=None, interrupt
              f"{config.learner}-learning, α={config.alpha:g}, ε={config.epsilon:g}, "
              f"γ={config.gamma:g}, tilings {config.tilings}, {config.vision} vision")
   return result
+
+
+@dataclasses.dataclass(frozen=True)
+class EvaluateConfig(Config):
+  """Greedy play of a saved policy, as the `evaluate` command runs it."""
+
+  checkpoint: str = option(dataclasses.MISSING, "a learn run's folder", metavar="DIR")
+  episodes: int = option(500, "greedy episodes", positive=True)
+  seed: int = seed_option()
+  out: str = option("results/evaluate", "the results folder")
+  rerun: str | None = option(None, "record the greedy episodes for rerun", metavar="OUT.rrd")
+  rerun_every: int = option(1, "record every N-th episode's play", positive=True)
 
 
 def evaluate(checkpoint_dir, episodes: int, seed: int, out=None, progress=None, recorders=()) -> dict:

@@ -7,7 +7,7 @@ the episode ends first, or when the ball comes back to the passer after leaving 
 
 import numpy as np
 
-from keepaway_mj import params, tasks
+from keepaway_mj import params, seeding, tasks
 from keepaway_mj.decisions import pass_evaluation, policies, state_variables
 from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.experiments.runner import Recorder, Runner
@@ -59,7 +59,7 @@ def collect(episodes: int, seed: int, progress=None, **task_overrides):
   env = tasks.load(seed=seed, **task_overrides)
   keepers, takers = env.task.keepers, env.task.takers
   team = Team(keepers, takers, env.task.config["region"],
-              policies.Random(keepers, takers, seed=seed + 1))
+              policies.Random(keepers, takers, seed=seeding.derive(seed, "policy")))
   outcomes = PassOutcomes(keepers, takers)
   Runner(env, team, [outcomes]).run(episodes, progress)
   return np.array(outcomes.features), np.array(outcomes.outcomes, float)

@@ -18,46 +18,49 @@ import time
 
 import numpy as np
 
-from keepaway_mj import atomic, tasks
+from keepaway_mj import atomic, seeding, tasks
+from keepaway_mj.configs import Config, option, seed_option
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.decisions.state_variables import state_variables
 from keepaway_mj.experiments.runner import Recorder, Runner
 from keepaway_mj.learning import tilings
 from keepaway_mj.learning.value import ValueFunction
+from keepaway_mj.tasks.vision import VISIONS
 from keepaway_mj.tilecoding import TileCoder
 
 BOOTSTRAP = 1000
+# Process k numbers its episodes from k × this, so episode numbers stay unique.
+EPISODES_PER_PROCESS = 10 ** 7
 
 
 @dataclasses.dataclass(frozen=True)
-class EvalConfig:
+class EvalConfig(Config):
   """Every setting of a policy-evaluation run."""
 
-  decision_steps: int = 1_100_000
-  test_steps: int = 100_000
-  gamma: float = 0.9
-  seed: int = 0
-  vision: str = "limited"
-  processes: int = 2
-  alpha_mc: float = 0.1
-  passes_mc: int = 3
-  alpha_td: float = 0.1
-  passes_td: int = 3
+  decision_steps: int = option(1_100_000, "decision steps to record (at least 100)",
+                               positive=True)
+  test_steps: int = option(100_000, "of those, the last ones held out for testing", positive=True)
+  gamma: float = option(0.9, "discount per cycle of the returns, in (0, 1]")
+  seed: int = seed_option()
+  vision: str = option("limited", "what the players see (the paper's Section 5: limited)",
+                       choices=tuple(VISIONS))
+  processes: int = option(2, "collecting processes", positive=True)
+  alpha_mc: float = option(0.1, "Monte Carlo's step size, in (0, 1]")
+  passes_mc: int = option(3, "Monte Carlo's passes over the training data", positive=True)
+  alpha_td: float = option(0.1, "TD(0)'s step size, in (0, 1]")
+  passes_td: int = option(3, "TD(0)'s passes over the training data", positive=True)
+  out: str = option("results/policy_eval", "the results folder")
 
   def check(self) -> None:
-    if not (isinstance(self.decision_steps, int) and self.decision_steps >= 100):
+    super().check()
+    if self.decision_steps < 100:
       raise ValueError(f"decision_steps must be an integer >= 100, got {self.decision_steps!r}")
-    if not (isinstance(self.test_steps, int) and 0 < self.test_steps < self.decision_steps):
+    if not self.test_steps < self.decision_steps:
       raise ValueError(f"test_steps must be between 0 and decision_steps, got {self.test_steps!r}")
-    if not 0 < self.gamma <= 1:
-      raise ValueError(f"gamma must be in (0, 1], got {self.gamma!r}")
-    for name in ("alpha_mc", "alpha_td"):
+    for name in ("gamma", "alpha_mc", "alpha_td"):
       if not 0 < getattr(self, name) <= 1:
         raise ValueError(f"{name} must be in (0, 1], got {getattr(self, name)!r}")
-    for name in ("passes_mc", "passes_td", "processes"):
-      if not (isinstance(getattr(self, name), int) and getattr(self, name) >= 1):
-        raise ValueError(f"{name} must be a positive integer, got {getattr(self, name)!r}")
 
 
 def attach_returns(cycles, length: int, gamma: float) -> np.ndarray:
@@ -115,8 +118,8 @@ def collect_parallel(config: EvalConfig, progress=None) -> dict:
   share = -(-config.decision_steps // config.processes)
   with multiprocessing.Manager() as manager:
     queue = manager.Queue()
-    jobs = [(share, config.seed * 1000 + k, config.gamma, config.vision, k * 10 ** 7, queue)
-            for k in range(config.processes)]
+    jobs = [(share, seeding.derive(config.seed, "collect", k), config.gamma, config.vision,
+             k * EPISODES_PER_PROCESS, queue) for k in range(config.processes)]
     with multiprocessing.get_context("fork").Pool(config.processes) as pool:
       result = pool.map_async(_collect_job, jobs)
       while not result.ready():
@@ -192,8 +195,12 @@ def plot_figure5(returns, estimates, path, title) -> None:
   plt.close(fig)
 
 
-def analyse(data: dict, config: EvalConfig) -> tuple[dict, list]:
-  """Fits MC and TD(0), compares them and the tilings; returns (summary, table rows)."""
+def analyse(data: dict, config: EvalConfig) -> tuple[dict, list, dict, dict]:
+  """Fits MC and TD(0), compares them and the tilings.
+
+  Returns:
+    (summary, table rows, the test set, the test predictions by method "mc" and "td").
+  """
   train, test = split(data, config.test_steps)
   constant = float(test["returns"].mean())
   constant_std = rms(test["returns"] - constant)
@@ -204,7 +211,7 @@ def analyse(data: dict, config: EvalConfig) -> tuple[dict, list]:
   for name, coder in coders.items():
     start = time.perf_counter()
     mc = ValueFunction(coder).fit_mc(train["states"], train["returns"], config.alpha_mc,
-                                     config.passes_mc, config.seed)
+                                     config.passes_mc, seeding.derive(config.seed, "mc"))
     p = mc.predict(test["states"])
     timings[f"mc {name}"] = time.perf_counter() - start
     rows.append(("Monte Carlo", name, rms(p - test["returns"]), 0.0))
@@ -225,7 +232,7 @@ def analyse(data: dict, config: EvalConfig) -> tuple[dict, list]:
              "constant_std": constant_std, "mc_std": mc_std, "td_std": td_std,
              "mc_reduction_pct": 100 * (1 - mc_std / constant_std),
              "td_reduction_pct": 100 * (1 - td_std / constant_std),
-             **bootstrap(test, predictions, constant, config.seed),
+             **bootstrap(test, predictions, constant, seeding.derive(config.seed, "bootstrap")),
              "tilings": {f"{m} {t}": {"std": e, "reduction_pct": r} for m, t, e, r in rows[1:]},
              "learning_s": {k: round(v, 2) for k, v in timings.items()},
              "error_measure": "root mean square of (prediction − return) on the test set",
@@ -249,11 +256,11 @@ def load_dataset(path) -> dict:
   return data
 
 
-def run(config: EvalConfig, out, progress=None) -> dict:
-  """Collects the data (or reuses DIR/dataset.npz collected with the same settings), learns,
-  and writes dataset.npz, table.csv, summary.json and figure5.png to `out`."""
+def run(config: EvalConfig, progress=None) -> dict:
+  """Collects the data (or reuses the dataset.npz collected with the same settings), learns,
+  and writes dataset.npz, table.csv, summary.json and figure5.png to `config.out`."""
   config.check()
-  out = pathlib.Path(out)
+  out = pathlib.Path(config.out)
   start = time.perf_counter()
   wanted = {k: getattr(config, k) for k in COLLECTION_KEYS}
   previous = out / "collection.json"

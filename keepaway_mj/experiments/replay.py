@@ -1,11 +1,24 @@
 """Episodes of a benchmark policy recorded for the rerun viewer."""
 
+import dataclasses
 import subprocess
 import sys
 import warnings
 
 from keepaway_mj import tasks
+from keepaway_mj.configs import TaskConfig, option
+from keepaway_mj.decisions.policies import POLICIES
 from keepaway_mj.experiments import benchmarks
+
+
+@dataclasses.dataclass(frozen=True)
+class ReplayConfig(TaskConfig):
+  """Episodes of one benchmark policy, recorded into an .rrd file."""
+
+  policy: str = option("hand", "the keepers' policy", choices=POLICIES)
+  episodes: int = option(3, "episodes to record", positive=True)
+  rerun: str = option("replay.rrd", "the .rrd file to write")
+  spawn: bool = option(False, "also open the rerun viewer")
 
 
 def open_viewer(path) -> None:
@@ -16,13 +29,16 @@ def open_viewer(path) -> None:
     warnings.warn(f"could not open the rerun viewer ({e}); open {path} by hand")
 
 
-def record(policy: str, episodes: int, seed: int, path, spawn: bool = False, **task):
-  """Plays `episodes` episodes of `policy` into the .rrd file `path`; optionally opens a viewer."""
+def record(config: ReplayConfig):
+  """Plays the episodes into the .rrd file `config.rerun`; returns its path."""
   from keepaway_mj.views.rerun_view import RerunView, recording
-  config = tasks.load(seed=seed, **task).task.config
-  with recording(path, f"replay-{policy}-{seed}") as rec:
-    view = RerunView(rec, config["keepers"], config["takers"], config["region"], config["vision"])
-    benchmarks.evaluate(policy, episodes, seed, recorders=[view], **task)
-  if spawn:
-    open_viewer(path)
-  return path
+  config.check()
+  task = config.task()
+  settings = tasks.load(seed=config.seed, **task).task.config
+  with recording(config.rerun, f"replay-{config.policy}-{config.seed}") as rec:
+    view = RerunView(rec, settings["keepers"], settings["takers"], settings["region"],
+                     settings["vision"])
+    benchmarks.evaluate(config.policy, config.episodes, config.seed, recorders=[view], **task)
+  if config.spawn:
+    open_viewer(config.rerun)
+  return config.rerun

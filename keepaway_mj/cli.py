@@ -1,0 +1,210 @@
+"""The keepaway-mj command line: one subcommand per registered experiment.
+
+  keepaway-mj                             # the main job: Figure 7 (five learning runs)
+  keepaway-mj figure7 --hours 15
+  keepaway-mj learn --hours 15 --alpha 0.125 --out results/learn
+  keepaway-mj learn --resume results/learn
+  keepaway-mj evaluate --checkpoint results/learn --episodes 500 --out results/eval
+  keepaway-mj demo --episodes 5
+  keepaway-mj benchmarks --episodes 500 --out results/benchmarks
+  keepaway-mj policy-eval --decision-steps 1100000 --out results/policy_eval
+  keepaway-mj replay --policy hand --episodes 3 --rerun replay.rrd
+
+`python train.py ...` is the same command line from a clone.  A subcommand's flags are
+its config's fields (`keepaway_mj.configs.option`), so each default is the config's;
+this module only turns flags into a config and results into lines of text.
+"""
+
+import argparse
+import contextlib
+import dataclasses
+import inspect
+import typing
+
+from keepaway_mj.configs import option
+from keepaway_mj.decisions.policies import POLICIES
+from keepaway_mj.experiments import benchmarks, demo, figure7, learning, replay
+from keepaway_mj.experiments import policy_evaluation as pe
+from keepaway_mj.learning import LEARNERS
+from keepaway_mj.learning import OPTIONS as LEARNER_OPTIONS
+from keepaway_mj.learning import defaults as learner_defaults
+from keepaway_mj.registry import Registry
+
+# The subcommands: each is a function of one config, whose fields are its flags.
+EXPERIMENTS = Registry("experiment")
+DEFAULT_EXPERIMENT = "figure7"      # what the command line runs without a subcommand
+
+
+def hours_bar(total: float, digits: int, **kwargs):
+  """A progress bar in simulated hours.
+
+  A run's last episode ends past its total, so updates stop at the total (tqdm would
+  otherwise warn and show a negative time left).
+  """
+  from tqdm import tqdm
+
+  class HoursBar(tqdm):
+    def update(self, n=1):
+      return super().update(max(0.0, min(n, self.total - self.n)))
+
+  return HoursBar(total=total, unit="sim h", bar_format="{l_bar}{bar}| {n:.%df}/{total:.%df} sim h "
+                  "[{elapsed}<{remaining}]" % (digits, digits), **kwargs)
+
+
+def rerun_recording(path, name: str):
+  """The rerun recording into `path` as a context (a null one when `path` is None)."""
+  if path is None:
+    return contextlib.nullcontext(None)
+  from keepaway_mj.views.rerun_view import recording
+  return recording(path, name)
+
+
+@dataclasses.dataclass(frozen=True)
+class LearnCommand(learning.LearnConfig):
+  """A learning run as `learn` starts it: its config, and where it goes."""
+
+  out: str = option("results/learn", "the run's folder")
+  resume: str | None = option(None, "continue the interrupted run in this folder", metavar="DIR")
+  rerun: str | None = option(None, "record play, action values and the curve", metavar="OUT.rrd")
+  rerun_every: int = option(100, "record every N-th episode's play", positive=True)
+
+  def learn_config(self) -> learning.LearnConfig:
+    """The run's own config, without the command's flags."""
+    return learning.LearnConfig(**{f.name: getattr(self, f.name)
+                                   for f in dataclasses.fields(learning.LearnConfig)})
+
+
+@EXPERIMENTS.add("demo", label="play a few episodes of a policy and print their durations")
+def run_demo(config: demo.DemoConfig) -> None:
+  demo.run(config)
+
+
+@EXPERIMENTS.add("benchmarks", label="evaluate every benchmark policy")
+def run_benchmarks(config: benchmarks.BenchmarksConfig) -> None:
+  from tqdm import tqdm
+  with tqdm(total=config.episodes * len(POLICIES), unit="episode") as bar:
+    results = benchmarks.run(config, progress=bar)
+  print(benchmarks.table(results))
+  print(f"wrote {config.out}/benchmarks.json and {config.out}/histograms.png")
+
+
+@EXPERIMENTS.add("figure7", label="the main job: five learning runs and the benchmarks")
+def run_figure7(config: figure7.Figure7Config) -> None:
+  runs = len(figure7.RUNS)
+  with hours_bar(config.hours * runs, 1, desc=f"learning ({runs} runs)") as bar:
+    result = figure7.run(config, progress=bar)
+  print(figure7.table(result))
+  print(f"wrote {config.out}/learning_curve.png and {config.out}/summary.json")
+
+
+@EXPERIMENTS.add("learn", label="one learning run")
+def run_learn(command: LearnCommand) -> None:
+  if command.resume:
+    out = command.resume
+    config = learning.config_from_checkpoint(learning.load_checkpoint(f"{out}/checkpoint.npz"))
+  else:
+    out, config = command.out, command.learn_config()
+  with rerun_recording(command.rerun, f"learn-{config.seed}") as rec, \
+      hours_bar(config.hours, 2) as bar:
+    views = learning.rerun_views(rec, config, command.rerun_every) if rec else []
+    result = learning.run(config, out, resume=bool(command.resume), progress=bar,
+                          recorders=views)
+  print(f"{result['episodes']} episodes, {result['sim_hours']:.2f} simulated h in "
+        f"{result['wall_s']:.0f} s ({result['real_time_factor']}x real time); mean of the last "
+        f"{min(result['episodes'], config.window)}: {result['final_mean_s']:.2f} s")
+
+
+@EXPERIMENTS.add("evaluate", label="greedy play of a saved policy")
+def run_evaluate(config: learning.EvaluateConfig) -> None:
+  from tqdm import tqdm
+  with rerun_recording(config.rerun, f"evaluate-{config.seed}") as rec, \
+      tqdm(total=config.episodes, unit="episode") as bar:
+    views = learning.rerun_views(rec, learning.config_from_checkpoint(learning.load_checkpoint(
+        f"{config.checkpoint}/checkpoint.npz")), config.rerun_every, curve=False) if rec else []
+    result = learning.evaluate(config.checkpoint, config.episodes, config.seed, config.out, bar,
+                               recorders=views)
+  print(f"greedy: {result['mean_s']:.2f} ± {result['ci95_s']:.2f} s over {result['episodes']} "
+        f"episodes ({result['hold_fraction']:.0%} hold); wrote {config.out}/summary.json")
+
+
+@EXPERIMENTS.add("policy-eval", label="Section 5: learn V of the hand-coded policy, MC vs TD(0)")
+def run_policy_eval(config: pe.EvalConfig) -> None:
+  from tqdm import tqdm
+  with tqdm(total=config.decision_steps, unit="step", unit_scale=True,
+            desc="recording decision steps") as bar:
+    s = pe.run(config, progress=bar)
+  print(f"std of (estimate − return) on {s['test_steps']} test steps: constant "
+        f"{s['constant_std']:.3f}, Monte Carlo {s['mc_std']:.3f} ({s['mc_reduction_pct']:.1f}% "
+        f"less), TD(0) {s['td_std']:.3f} ({s['td_reduction_pct']:.1f}% less); MC vs TD "
+        f"p = {s['mc_vs_td_p']:.2f}")
+  print(f"wrote {config.out}/summary.json, table.csv, figure5.png and dataset.npz")
+
+
+@EXPERIMENTS.add("replay", label="record episodes of a policy for the rerun viewer")
+def run_replay(config: replay.ReplayConfig) -> None:
+  path = replay.record(config)
+  print(f"wrote {path}; open it with: rerun {path}")
+
+
+def config_class(experiment) -> type:
+  """The config dataclass an experiment's function takes."""
+  (parameter,) = inspect.signature(experiment).parameters.values()
+  return parameter.annotation
+
+
+def field_help(config: type, field: dataclasses.Field) -> str:
+  """The field's help, with its default (for a learner's setting, each learner's)."""
+  if issubclass(config, learning.LearnConfig) and field.name in LEARNER_OPTIONS:
+    taken = {name: learner_defaults(LEARNERS[name]) for name in LEARNERS}
+    default = ", ".join(f"{name} {d[field.name]}" for name, d in taken.items() if field.name in d)
+  elif any(field.default is unset for unset in (None, False, dataclasses.MISSING)):
+    return field.metadata["help"]
+  else:
+    default = "%(default)s"      # argparse's, so a parser's set_defaults shows too
+  return f"{field.metadata['help']} (default: {default})"
+
+
+def add_options(parser: argparse.ArgumentParser, config: type) -> None:
+  """One flag per field of the dataclass `config`, with its type, default, choices and help."""
+  for f in dataclasses.fields(config):
+    flag, help_text = "--" + f.name.replace("_", "-"), field_help(config, f)
+    kind = next((t for t in typing.get_args(f.type) if t is not type(None)), f.type)
+    if kind is bool:
+      parser.add_argument(flag, dest=f.name, action="store_true", help=help_text)
+      continue
+    required = f.default is dataclasses.MISSING
+    parser.add_argument(flag, dest=f.name, type=kind, choices=f.metadata["choices"],
+                        metavar=f.metadata["metavar"], required=required, help=help_text,
+                        **({} if required else {"default": f.default}))
+
+
+def parser() -> argparse.ArgumentParser:
+  """The command line: a subcommand per experiment in `EXPERIMENTS`."""
+  p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+  sub = p.add_subparsers(dest="experiment", metavar="COMMAND")
+  for name in EXPERIMENTS:
+    s = sub.add_parser(name, help=EXPERIMENTS.label(name), description=EXPERIMENTS.label(name))
+    add_options(s, config_class(EXPERIMENTS[name]))
+  return p
+
+
+def parse(argv=None, p=None) -> tuple[str, object]:
+  """The experiment a command line names (`DEFAULT_EXPERIMENT` if none) and its config."""
+  p = p or parser()
+  args = vars(p.parse_args(argv))
+  if args["experiment"] is None:
+    args = vars(p.parse_args([DEFAULT_EXPERIMENT]))
+  name = args.pop("experiment")
+  return name, config_class(EXPERIMENTS[name])(**args)
+
+
+def main(argv=None) -> int:
+  """Runs the experiment the command line asks for; a bad value exits with its message."""
+  p = parser()
+  name, config = parse(argv, p)
+  try:
+    config.check()
+    EXPERIMENTS[name](config)
+  except ValueError as e:
+    p.error(str(e))
+  return 0

@@ -1,0 +1,74 @@
+"""What every experiment's config shares: fields with their help, their checks, the task's settings.
+
+An experiment's config is a frozen dataclass whose fields each carry their one default
+and a help string (as in cleanrl's `dqn.py`); `keepaway_mj.cli` makes the command line
+from those fields, so a default is written once, beside its field.
+"""
+
+import dataclasses
+import math
+import numbers
+
+from keepaway_mj import tasks
+from keepaway_mj.tasks.vision import VISIONS
+
+
+def option(default, help: str, *, choices=None, positive=False, non_negative=False,
+           metavar=None) -> dataclasses.Field:
+  """A config field with its default (`dataclasses.MISSING`: required) and help.
+
+  Args:
+    choices: the allowed values (a tuple or a `Registry`).
+    positive: the value must be > 0 (an integer field: >= 1).
+    non_negative: the value must be >= 0.
+    metavar: the value's name in the command line's help.
+  """
+  return dataclasses.field(default=default, metadata=dict(
+      help=help, choices=choices, positive=positive, non_negative=non_negative, metavar=metavar))
+
+
+def seed_option() -> dataclasses.Field:
+  """The run's seed, from which `keepaway_mj.seeding` derives all others."""
+  return option(0, "the run's seed; every other seed is derived from it", non_negative=True)
+
+
+class Config:
+  """The checks `option` declares, for a dataclass config."""
+
+  def check(self) -> None:
+    """Raises ValueError naming the first field outside its choices or bounds."""
+    for f in dataclasses.fields(self):
+      value, meta = getattr(self, f.name), f.metadata
+      if value is None and f.default is None:
+        continue        # None is the field's "not set" (a learner's default, say)
+      if meta.get("choices") is not None and value not in meta["choices"]:
+        raise ValueError(f"{f.name} must be one of {', '.join(map(str, meta['choices']))}, "
+                         f"got {value!r}")
+      bound = ("positive" if meta.get("positive") else
+               "non-negative" if meta.get("non_negative") else None)
+      if bound and not _within(value, f.type is int, bound == "positive"):
+        raise ValueError(f"{f.name} must be a {bound} {'integer' if f.type is int else 'number'}, "
+                         f"got {value!r}")
+
+
+def _within(value, integer: bool, strict: bool) -> bool:
+  """Whether `value` is a finite (integer) number above 0 (`strict`) or at least 0."""
+  kind = numbers.Integral if integer else numbers.Real
+  if isinstance(value, bool) or not isinstance(value, kind):
+    return False
+  return (value > 0 if strict else value >= 0) and value < math.inf
+
+
+@dataclasses.dataclass(frozen=True)
+class TaskConfig(Config):
+  """The run's seed and the task settings an experiment may change (defaults: the task's)."""
+
+  seed: int = seed_option()
+  vision: str = option(tasks.DEFAULTS["vision"], "what the players see", choices=tuple(VISIONS))
+  keepers: int = option(tasks.DEFAULTS["keepers"], "keepers (the forwards)")
+  takers: int = option(tasks.DEFAULTS["takers"], "takers (the defenders)")
+  region: float = option(tasks.DEFAULTS["region"], "side of the square region, m")
+
+  def task(self) -> dict:
+    """The overrides of `tasks.load` (the seed apart)."""
+    return dict(keepers=self.keepers, takers=self.takers, region=self.region, vision=self.vision)

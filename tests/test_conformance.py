@@ -10,10 +10,8 @@ from keepaway_mj import tasks
 class _KeepawayConformance(test_utils.EnvironmentTestMixin):
   """Runs episodes to their end: everyone runs at the ball and kicks it toward +x."""
 
-  task_kwargs = {}
-
   def make_object_under_test(self):
-    return tasks.load(seed=0, **self.task_kwargs)
+    return tasks.load(seed=0)
 
   def make_action_sequence(self):
     env = self.environment
@@ -31,8 +29,6 @@ class DefaultTaskTest(_KeepawayConformance, absltest.TestCase):
 
 
 class LimitedVisionTaskTest(_KeepawayConformance, absltest.TestCase):
-  task_kwargs = {"vision": "limited"}
-
   def make_object_under_test(self):
     return tasks.load("keepaway_3v2_limited", seed=0)
 

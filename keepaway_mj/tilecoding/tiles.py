@@ -127,10 +127,3 @@ class TileCoder:
   def kernel_args(self) -> tuple:
     """(variables, widths, starts, counts, tilings, memory): `tiles_into`'s arguments."""
     return (self._variables, self._widths, self._starts, self._counts, self._tilings, self.memory)
-
-  def describe(self) -> dict:
-    """A JSON-able description, for configs and checkpoints."""
-    return {"memory": self.memory, "n_variables": self.n_variables,
-            "groups": [{"variables": list(map(int, g.variables)),
-                        "widths": list(map(float, g.widths)), "tilings": int(g.tilings)}
-                       for g in self.groups]}

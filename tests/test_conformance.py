@@ -29,6 +29,7 @@ class DefaultTaskTest(_KeepawayConformance, absltest.TestCase):
 
 
 class LimitedVisionTaskTest(_KeepawayConformance, absltest.TestCase):
+
   def make_object_under_test(self):
     return tasks.load("keepaway_3v2_limited", seed=0)
 

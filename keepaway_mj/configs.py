@@ -10,6 +10,7 @@ import math
 import numbers
 
 from keepaway_mj import tasks
+from keepaway_mj.decisions.policies import POLICIES
 from keepaway_mj.tasks.vision import VISIONS
 
 
@@ -30,6 +31,11 @@ def option(default, help: str, *, choices=None, positive=False, non_negative=Fal
 def seed_option() -> dataclasses.Field:
   """The run's seed, from which `keepaway_mj.seeding` derives all others."""
   return option(0, "the run's seed; every other seed is derived from it", non_negative=True)
+
+
+def policy_option() -> dataclasses.Field:
+  """The keepers' benchmark policy: the paper's hand-coded one unless set."""
+  return option("hand", "the keepers' policy", choices=POLICIES)
 
 
 class Config:

@@ -3,8 +3,7 @@
 import dataclasses
 import time
 
-from keepaway_mj.configs import TaskConfig, option
-from keepaway_mj.decisions.policies import POLICIES
+from keepaway_mj.configs import TaskConfig, option, policy_option
 from keepaway_mj.experiments import benchmarks
 
 
@@ -13,7 +12,7 @@ class DemoConfig(TaskConfig):
   """A few episodes of one benchmark policy."""
 
   episodes: int = option(5, "episodes to play", positive=True)
-  policy: str = option("hand", "the keepers' policy", choices=POLICIES)
+  policy: str = policy_option()
 
 
 def run(config: DemoConfig) -> None:

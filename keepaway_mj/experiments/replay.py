@@ -6,8 +6,7 @@ import sys
 import warnings
 
 from keepaway_mj import tasks
-from keepaway_mj.configs import TaskConfig, option
-from keepaway_mj.decisions.policies import POLICIES
+from keepaway_mj.configs import TaskConfig, option, policy_option
 from keepaway_mj.experiments import benchmarks
 
 
@@ -15,7 +14,7 @@ from keepaway_mj.experiments import benchmarks
 class ReplayConfig(TaskConfig):
   """Episodes of one benchmark policy, recorded into an .rrd file."""
 
-  policy: str = option("hand", "the keepers' policy", choices=POLICIES)
+  policy: str = policy_option()
   episodes: int = option(3, "episodes to record", positive=True)
   rerun: str = option("replay.rrd", "the .rrd file to write")
   spawn: bool = option(False, "also open the rerun viewer")

@@ -1,13 +1,21 @@
 """The one bundle of numbers the numba kernels take, built from `params` for a region size.
 
-The task's command and collision kernels and the skills all read this one
-`Constants` (numba's on-disk cache is keyed on each kernel's file alone, so a
-params global baked into a kernel would outlive an edit of params.py; passing the
-numbers in avoids that).  Units: m, m/cycle, m/cycle², radians.
+The task's command and collision kernels and the skills all read this one bundle
+(numba's on-disk cache is keyed on each kernel's file alone, so a params global baked
+into a kernel would outlive an edit of params.py; passing the numbers in avoids
+that).  Units: m, m/cycle, m/cycle², radians.
+
+`make` returns a one-element structured array: numba unboxes it in about 0.3 µs,
+against about 4 µs for a NamedTuple of this size, and the kernels run every cycle.
+A kernel called from Python takes the array and reads its record `c = bundle[0]`;
+kernels called from kernels take the record.  Python reads a value as
+`bundle["name"][0]`.
 """
 
 import math
 from typing import NamedTuple
+
+import numpy as np
 
 from keepaway_mj import params
 
@@ -66,8 +74,15 @@ class Constants(NamedTuple):
   hold_range_far: float
 
 
-def make(region: float = params.COACH.region) -> Constants:
-  """The constants for a square region of side `region` metres."""
+def make(region: float = params.COACH.region) -> np.ndarray:
+  """The constants for a square region of side `region` metres, as a (1,) structured array."""
+  values = _values(region)
+  dtype = np.dtype([(name, np.int64 if isinstance(v, int) else np.float64)
+                    for name, v in zip(Constants._fields, values)])
+  return np.array([tuple(values)], dtype)
+
+
+def _values(region: float) -> Constants:
   ball, player = params.BALL, params.PLAYER
   return Constants(
       cycle_s=params.TIMING.cycle_s,

@@ -100,7 +100,7 @@ def _opponent_within(pos, x, y, first, distance):
 
 
 @njit(cache=True)
-def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, passing_to, c,
+def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, passing_to, bundle,
                belief_pos, belief_vel, confidence, kicked, modes, rows, states, teammates):
   """Every player's beliefs, command and skill for one cycle, each from its own observation.
 
@@ -108,6 +108,7 @@ def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, passing_t
   teammates from nearest to farthest.  Returns how many forwards must decide.  One
   kernel for the whole team, since each numba call costs about a microsecond.
   """
+  c = bundle[0]
   worldmodel.update(visible, obs_pos, obs_vel, age, kicked, c, belief_pos, belief_vel, confidence)
   deciding = 0
   for i in range(heading.shape[0]):
@@ -127,9 +128,10 @@ def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, passing_t
 
 
 @njit(cache=True)
-def possession_command(me, action, teammates, pos, vel, heading, neck, keepers, passing_to, c,
-                       out):
+def possession_command(me, action, teammates, pos, vel, heading, neck, keepers, passing_to,
+                       bundle, out):
   """Carries out a decision: Hold (0) or Pass(k) to teammates[k − 1]; returns the skill."""
+  c = bundle[0]
   bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
   speed = math.sqrt(mvx * mvx + mvy * mvy)
@@ -152,8 +154,9 @@ def possession_command(me, action, teammates, pos, vel, heading, neck, keepers, 
 
 
 @njit(cache=True)
-def send(rows, belief_pos, heading, c, kicked, command, power, direction, neck):
+def send(rows, belief_pos, heading, bundle, kicked, command, power, direction, neck):
   """Copies the command rows into the action arrays and remembers each player's own kick."""
+  c = bundle[0]
   for i in range(rows.shape[0]):
     worldmodel.own_kick(i + 1, belief_pos[i], heading[i], rows[i], c, kicked[i])
     command[i] = int(rows[i, 0])

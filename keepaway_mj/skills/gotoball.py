@@ -77,12 +77,16 @@ def intercept(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_v
   if horizon < 0:
     horizon = c.intercept_horizon
   scratch = np.zeros(4)
+  reach = reach_radius(c)
   x, y = ball_x, ball_y
   fade = 1.0
   for t in range(horizon + 1):
     travelled = (1.0 - fade) / (1.0 - c.ball_decay)
     x, y = ball_x + ball_vx * travelled, ball_y + ball_vy * travelled
-    if cycles_to(me_x, me_y, me_vx, me_vy, heading, x, y, t, c, scratch) <= t:
+    # No player covers more than speed_max a cycle: skip what is out of reach outright.
+    gap = math.sqrt((x - me_x) ** 2 + (y - me_y) ** 2) - reach
+    if gap <= t * c.player_speed_max and cycles_to(me_x, me_y, me_vx, me_vy, heading, x, y, t,
+                                                   c, scratch) <= t:
       return t, x, y
     fade *= c.ball_decay
   return horizon + 1, x, y

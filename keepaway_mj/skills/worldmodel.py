@@ -25,7 +25,7 @@ def update(visible, obs_pos, obs_vel, age, kicked, c, pos, vel, conf):
   Args:
     visible, obs_pos, obs_vel, age: the observation's arrays.
     kicked: (agents, 2) each agent's own kick acceleration of last cycle (m/cycle²).
-    c: `constants.Constants`.
+    bundle: `constants.make()`'s array.
   """
   agents, objects = age.shape
   for i in range(agents):

@@ -45,7 +45,7 @@ def _accelerate(vx, vy, ax, ay, accel_max, speed_max):
 
 @njit(cache=True)
 def apply_commands(command, power, direction, neck_moment, qpos, qvel, xy_qpos, xy_dof,
-                   heading_qpos, neck_qpos, noise, c):
+                   heading_qpos, neck_qpos, noise, bundle):
   """Applies one cycle's commands to MuJoCo's state in place, ready for one Euler step.
 
   Args:
@@ -56,8 +56,9 @@ def apply_commands(command, power, direction, neck_moment, qpos, qvel, xy_qpos, 
     heading_qpos, neck_qpos: (players,) indices of each player's heading and neck joints.
     noise: (3·players + 2,) uniform draws in [0, 1): movement noise for every object,
       then each player's turn noise; or an empty array for no noise.
-    c: `constants.Constants`.
+    bundle: `constants.make()`'s array.
   """
+  c = bundle[0]
   players = command.shape[0]
   noisy = noise.shape[0] > 0
   dt = c.cycle_s
@@ -106,7 +107,7 @@ def apply_commands(command, power, direction, neck_moment, qpos, qvel, xy_qpos, 
 
 
 @njit(cache=True)
-def collide(qpos, qvel, xy_qpos, xy_dof, c):
+def collide(qpos, qvel, xy_qpos, xy_dof, bundle):
   """The server's collisions on the moved objects, in place; returns how many objects collided.
 
   Every overlapping ball–player and player–player pair is split apart along the line
@@ -115,6 +116,7 @@ def collide(qpos, qvel, xy_qpos, xy_dof, c):
   overlaps, at most `collision_passes` times.  Then every object that collided has
   its velocity multiplied by `collision_bounce`.
   """
+  c = bundle[0]
   n = xy_qpos.shape[0]
   x, y = np.empty(n), np.empty(n)
   for k in range(n):

@@ -129,7 +129,7 @@ class Physics(engine.Physics):
     self._mj_data.qpos[self._heading_qpos] = (np.asarray(h) + np.pi) % (2 * np.pi) - np.pi
 
   def set_necks(self, neck: np.ndarray) -> None:
-    limit = self.constants.neck_max
+    limit = self.constants["neck_max"][0]
     self._mj_data.qpos[self._neck_qpos] = np.clip(neck, -limit, limit)
 
   def apply_commands(self, command, power, direction, neck, noise) -> None:

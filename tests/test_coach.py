@@ -1,74 +1,115 @@
-"""The coach: corner starts, the out rule, the taken counter, rewards and discounts."""
+"""The coach: corner starts, headings carried over, the out rule, the taken counter, rewards."""
+
+import math
 
 import numpy as np
 import pytest
 
-from conftest import idle, place, spread_out
+from conftest import TURN, idle, place, spread_out
 from keepaway_mj import params, tasks
-from keepaway_mj.tasks.coach import CORNERS
+
+# The keepers' corners in rotation order, then the takers' corner.
+KEEPER_CORNERS = np.array([(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0)])
+TAKER_CORNER = np.array((-1.0, 1.0))
 
 
-def corner_of(point, half):
-  """Index into CORNERS of the corner whose 3 m square holds `point`, or None."""
-  for c, sign in enumerate(CORNERS):
-    inset = half - sign * point            # metres in from that corner along each axis
-    if np.all(inset >= -1e-9) and np.all(inset <= params.COACH.start_jitter + 1e-9):
+def inset(point, corner, half):
+  """How far `point` lies in from `corner` (a sign pair) along each axis."""
+  return half - np.asarray(corner) * point
+
+
+def keeper_slot(point, half, jitter, centre):
+  """0, 1, 2 for the keeper corner whose jitter square holds `point`, 3 for the centre square."""
+  for c, corner in enumerate(KEEPER_CORNERS):
+    d = inset(point, corner, half)
+    if np.all(d >= -1e-9) and np.all(d <= jitter + 1e-9):
       return c
+  if np.all(np.abs(point) <= centre + 1e-9):
+    return 3
   return None
 
 
-def test_start_positions_obey_the_corner_rule_over_many_resets():
-  env = tasks.load(seed=11)
-  half = 10.0
-  assignments = set()
+@pytest.mark.parametrize("name,keepers,takers,region", [("keepaway_3v2", 3, 2, 20.0),
+                                                        ("keepaway_4v3", 4, 3, 25.0)])
+def test_start_positions_follow_the_referee_scaled(name, keepers, takers, region):
+  env = tasks.load(name, seed=11)
+  half, scale = region / 2, region / 20.0
+  jitter, centre = 3.0 * scale, 1.0 * scale
+  rotations, insets, centres = set(), [], []
   for _ in range(300):
     env.reset()
     pos = env.physics.positions()
     np.testing.assert_array_equal(env.physics.velocities(), 0.0)
-    keeper_corners = [corner_of(p, half) for p in pos[1:4]]
-    taker_corners = [corner_of(p, half) for p in pos[4:6]]
-    assert None not in keeper_corners + taker_corners
-    assert taker_corners[0] == taker_corners[1]              # both takers in one corner
-    assert sorted(keeper_corners + [taker_corners[0]]) == [0, 1, 2, 3]  # one keeper per other corner
-    # The ball is at rest 4 m in, along both axes, from one keeper's corner.
-    ball_corner = corner_of(pos[0], half)
-    assert ball_corner is None                                # 4 m in is outside every 3 m square
-    insets = [half - CORNERS[c] * pos[0] for c in keeper_corners]
-    assert any(np.allclose(i, params.COACH.ball_inset) for i in insets)
-    assignments.add(tuple(keeper_corners))
-  assert len(assignments) == 24                               # every assignment occurs
-
-
-def test_jitter_covers_zero_to_three_metres():
-  env = tasks.load(seed=2)
-  insets = []
-  for _ in range(300):
-    env.reset()
-    pos = env.physics.positions()[1:]
-    insets.append(10.0 - np.abs(pos))
+    # The ball exactly 4 m (scaled) in from (−,−), at rest.
+    np.testing.assert_allclose(pos[0], [-half + 4.0 * scale] * 2, atol=1e-12)
+    slots = [keeper_slot(p, half, jitter, centre) for p in pos[1:1 + keepers]]
+    assert None not in slots
+    # Keepers rotate through the slots from a random first one: (start + i) mod K.
+    start = slots[0]
+    assert slots == [(start + i) % keepers for i in range(keepers)]
+    rotations.add(start)
+    for p, slot in zip(pos[1:1 + keepers], slots):
+      if slot < 3:
+        insets.append(inset(p, KEEPER_CORNERS[slot], half))
+      else:
+        centres.append(p)
+    for p in pos[1 + keepers:]:
+      d = inset(p, TAKER_CORNER, half)
+      assert np.all(d >= -1e-9) and np.all(d <= jitter + 1e-9)
+      insets.append(d)
+  assert rotations == set(range(keepers))                      # every rotation occurs
   insets = np.concatenate(insets)
-  assert insets.min() >= 0.0 and insets.max() <= 3.0
-  assert insets.min() < 0.05 and insets.max() > 2.95
-  assert np.mean(insets) == pytest.approx(1.5, abs=0.1)
+  assert insets.min() < 0.02 * jitter and insets.max() > 0.98 * jitter   # 0–3 m, filled
+  assert np.mean(insets) == pytest.approx(jitter / 2, rel=0.05)
+  if keepers > 3:
+    centres = np.array(centres)
+    assert centres.min() < -0.95 * centre and centres.max() > 0.95 * centre
 
 
-def test_extra_keepers_start_near_the_centre():
-  env = tasks.load("keepaway_4v3", seed=5)
+def test_extra_keepers_in_5v4_start_near_the_centre():
+  env = tasks.load("keepaway_5v4", seed=5)
+  scale = 30.0 / 20.0
   for _ in range(50):
     env.reset()
-    extra = env.physics.positions()[4]                        # keeper_3
-    assert np.all(np.abs(extra) <= params.COACH.centre_jitter)
-    takers = env.physics.positions()[5:8]
-    assert np.all(np.abs(takers) >= 12.5 - 3.0 - 1e-9)
+    pos = env.physics.positions()[1:6]
+    slots = [keeper_slot(p, 15.0, 3.0 * scale, 1.0 * scale) for p in pos]
+    assert sorted(slots) == [0, 1, 2, 3, 3]
 
 
-def test_two_keepers_take_two_of_the_three_free_corners():
+def test_two_keepers_take_two_consecutive_corners():
   env = tasks.load(keepers=2, takers=1, seed=4)
+  seen = set()
   for _ in range(50):
     env.reset()
     pos = env.physics.positions()
-    corners = [corner_of(p, 10.0) for p in pos[1:]]
-    assert None not in corners and len(set(corners)) == 3
+    slots = [keeper_slot(p, 10.0, 3.0, 1.0) for p in pos[1:3]]
+    assert slots in ([0, 1], [1, 0])
+    seen.add(tuple(slots))
+  assert len(seen) == 2
+
+
+def test_headings_start_facing_each_other_and_carry_over_between_episodes():
+  env = tasks.load(seed=3, noise=False, time_limit=0.5)
+  env.reset()
+  np.testing.assert_allclose(np.cos(env.physics.headings()), [1, 1, 1, -1, -1])
+  action = idle(env)
+  action["command"][:] = TURN
+  action["direction"][:] = [0.1, -0.2, 0.3, 0.05, 0.5]
+  action["neck"][:] = [0.2, -0.1, 0.0, 0.3, -0.3]
+  for _ in range(5):
+    step = env.step(action)
+  assert step.last()
+  headings, necks = env.physics.headings().copy(), env.physics.necks().copy()
+  assert np.abs(necks).max() > 0.5
+  first = env.step(action)                  # the resetting step
+  assert first.first()
+  np.testing.assert_array_equal(env.physics.headings(), headings)
+  np.testing.assert_array_equal(env.physics.necks(), necks)
+  np.testing.assert_array_equal(first.observation["self_heading"], headings)
+  np.testing.assert_array_equal(first.observation["self_neck"], necks)
+  env.reset()
+  np.testing.assert_array_equal(env.physics.headings(), headings)
+  np.testing.assert_array_equal(env.physics.velocities(), 0.0)
 
 
 def test_an_out_ends_the_episode_with_discount_0(quiet_env):
@@ -95,56 +136,80 @@ def test_the_ball_on_the_line_is_out_but_just_inside_is_not(quiet_env):
   assert env.step(idle(env)).last() and env.task.end_reason == "out"
 
 
-def hold_still(env, keeper_near, taker_near):
-  """Places keeper_0 and/or taker_0 1 m from the resting ball (others far), steps one cycle."""
+def hold_still(env, keeper_near, taker_near, distance=1.0):
+  """Places keeper_0 and/or taker_0 `distance` from the resting ball (others far), steps once."""
   positions = np.vstack([[0.0, 0.0], spread_out(5)])
   if keeper_near:
-    positions[1] = [-1.0, 0.0]
+    positions[1] = [-distance, 0.0]
   if taker_near:
-    positions[4] = [1.0, 0.0]
+    positions[4] = [distance, 0.0]
   place(env, positions, np.zeros((6, 2)))
   return env.step(idle(env))
 
 
-def test_taken_counter_follows_the_referee_rule(quiet_env):
+def test_taken_ends_the_cycle_after_the_counter_reaches_4(quiet_env):
   env = quiet_env
   referee = env.task.referee
-  for expected in (1, 2, 3):
-    assert not hold_still(env, keeper_near=False, taker_near=True).last()
-    assert referee.taken_counter == expected
-  for _ in range(5):                                   # nobody near: the counter holds
-    assert not hold_still(env, False, False).last()
-    assert referee.taken_counter == 3
-  hold_still(env, keeper_near=True, taker_near=True)   # a taker is near: it still rises
-  assert referee.taken_counter == 4 and env.task.end_reason == "taken"
+  for expected in (1, 2, 3, 4):
+    step = hold_still(env, keeper_near=False, taker_near=True)
+    assert referee.taken_counter == expected and not step.last()
+  # The counter is tested before it is updated: the fifth cycle ends it, whoever is near.
+  step = hold_still(env, keeper_near=True, taker_near=False)
+  assert step.last() and step.discount == 0.0 and env.task.end_reason == "taken"
+  np.testing.assert_array_equal(step.reward, [-1, -1, -1, 1, 1])
+  assert env.task.cycle == 5
 
 
-def test_taken_counter_resets_only_when_a_keeper_alone_is_near(quiet_env):
+def test_a_taker_standing_by_the_ball_ends_the_episode_in_cycle_5():
+  """The hand-built scene, without resetting anything between cycles."""
+  env = tasks.load(noise=False, seed=0)
+  env.reset()
+  positions = np.vstack([[0.0, 0.0], spread_out(5)])
+  positions[5] = [0.6, 0.0]                 # taker_1 holds the resting ball
+  place(env, positions, np.zeros((6, 2)))
+  ends = [env.step(idle(env)).last() for _ in range(5)]
+  assert ends == [False] * 4 + [True] and env.task.end_reason == "taken"
+
+
+def test_taken_counter_holds_when_nobody_is_near_and_resets_for_a_keeper_alone(quiet_env):
   env = quiet_env
   referee = env.task.referee
   for _ in range(3):
     hold_still(env, False, True)
-  assert referee.taken_counter == 3
-  hold_still(env, True, False)
+  for _ in range(5):                                   # nobody near: the counter holds
+    assert not hold_still(env, False, False).last()
+    assert referee.taken_counter == 3
+  hold_still(env, True, True)                          # a taker near: it still rises
+  assert referee.taken_counter == 4
+  referee.taken_counter = 3
+  hold_still(env, True, False)                         # a keeper alone: back to 0
   assert referee.taken_counter == 0
-  for expected in (1, 2, 3):
+  for expected in (1, 2, 3, 4):
     step = hold_still(env, True, True)
     assert referee.taken_counter == expected and not step.last()
   step = hold_still(env, True, True)
-  assert step.last() and step.discount == 0.0 and env.task.end_reason == "taken"
-  np.testing.assert_array_equal(step.reward, [-1, -1, -1, 1, 1])
+  assert step.last() and env.task.end_reason == "taken"
 
 
-def test_taken_range_is_the_kickable_radius(quiet_env):
+def test_taken_range_is_strictly_within_the_kickable_radius(quiet_env):
   env = quiet_env
   referee = env.task.referee
-  for distance, counted in ((1.08, True), (1.09, False)):
+  r = params.KICKABLE_RADIUS
+  assert r == pytest.approx(1.085)
+  for distance, counted in ((1.08, True), (np.nextafter(r, 0), True), (r, False),
+                            (1.09, False)):
     referee.reset()
-    positions = np.vstack([[0.0, 0.0], spread_out(5)])
-    positions[4] = [distance, 0.0]
-    place(env, positions, np.zeros((6, 2)))
-    env.step(idle(env))
-    assert referee.taken_counter == int(counted)
+    hold_still(env, False, True, distance)
+    assert referee.taken_counter == int(counted), distance
+
+
+def test_out_is_judged_before_taken(quiet_env):
+  env = quiet_env
+  for _ in range(4):
+    hold_still(env, False, True)
+  positions = np.vstack([[0.0, 10.0], spread_out(5)])
+  place(env, positions, np.zeros((6, 2)))
+  assert env.step(idle(env)).last() and env.task.end_reason == "out"
 
 
 def test_time_limit_ends_with_discount_1_and_no_reward():
@@ -159,3 +224,5 @@ def test_time_limit_ends_with_discount_1_and_no_reward():
   assert all(s.discount == 1.0 for s in steps[:-1])
   assert env.step(idle(env)).first()
   assert env.task.end_reason is None and env.task.cycle == 0
+  assert tasks.load(seed=0).task.config["time_limit"] is None
+  assert math.isinf(tasks.load(seed=0).task.time_limit_cycles)

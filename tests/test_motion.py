@@ -2,6 +2,8 @@
 soccer server's cycle (reference sheet, "Commands", "The cycle, in the server's order",
 "Collisions"), written here independently of keepaway_mj/tasks/actuation.py."""
 
+import copy
+import functools
 import math
 
 import numpy as np
@@ -98,9 +100,12 @@ class Server:
       self.vel[k] = [vx * decay, vy * decay]
     self.collide()
 
-  def collide(self):
+  def collide(self, slack=0.0):
     """Split every overlapping pair to (r_a + r_b)/2 either side of its midpoint, each object to
-    the mean of its split positions, up to 10 passes; then collided velocities × −0.1."""
+    the mean of its split positions, up to 10 passes; then collided velocities × −0.1.
+
+    A pair overlaps when its distance is under r_a + r_b + `slack` (see `outcomes`).
+    """
     n = len(self.pos)
     radius = [BALL_RADIUS] + [PLAYER_RADIUS] * (n - 1)
     collided = [False] * n
@@ -113,7 +118,7 @@ class Server:
           dx = self.pos[b][0] - self.pos[a][0]
           dy = self.pos[b][1] - self.pos[a][1]
           d = math.hypot(dx, dy)
-          if d >= reach:
+          if d >= reach + slack:
             continue
           overlap = True
           collided[a] = collided[b] = True
@@ -135,14 +140,37 @@ class Server:
     self.collided = [k for k in range(n) if collided[k]]
 
 
+def outcomes(server, action):
+  """The cycle's results with pairs within 1e-12 of touching counted as overlapping, and as
+  apart.  A split leaves a pair exactly touching, so in a crowd a 1e-16 difference in the moved
+  positions can decide whether it overlaps in the next pass or cycle, and that changes the
+  means and the bounces: the rule is ill-conditioned there, and the two readings differ."""
+  results = []
+  for slack in (1e-12, -1e-12):
+    s = copy.deepcopy(server)
+    s.collide = functools.partial(Server.collide, s, slack)
+    s.cycle(action)
+    results.append(s)
+  return results
+
+
+def same(a, b):
+  """Whether two transcriptions (or an env and a transcription) agree to 1e-9."""
+  try:
+    assert_same(a, b)
+  except AssertionError:
+    return False
+  return True
+
+
 def assert_same(env, server):
   """The env's positions, velocities, headings and necks equal the transcription's to 1e-9."""
-  p = env.physics
-  np.testing.assert_allclose(p.positions(), server.pos, rtol=0, atol=TOL)
-  np.testing.assert_allclose(p.velocities(), server.vel, rtol=0, atol=TOL)
-  turned = (p.headings() - np.array(server.heading) + np.pi) % (2 * np.pi) - np.pi
+  p = Server.of(env) if hasattr(env, "physics") else env
+  np.testing.assert_allclose(p.pos, server.pos, rtol=0, atol=TOL)
+  np.testing.assert_allclose(p.vel, server.vel, rtol=0, atol=TOL)
+  turned = (np.array(p.heading) - server.heading + np.pi) % (2 * np.pi) - np.pi
   np.testing.assert_allclose(turned, 0.0, atol=TOL)
-  np.testing.assert_allclose(p.necks(), server.neck, rtol=0, atol=TOL)
+  np.testing.assert_allclose(p.neck, server.neck, rtol=0, atol=TOL)
 
 
 def field(keepers=3, takers=2):
@@ -296,10 +324,8 @@ def test_the_neck_turns_with_any_command_and_stays_within_90_degrees():
   actions = [act(5, p0=(TURN, 0.0, 0.5, 0.3)), act(5, p0=(DASH, 1.0, 0.0, 0.3)),
              act(5, p0=(NONE, 0.0, 0.0, 0.3)), act(5, p0=(TURN, 0.0, -0.3, -1.0)),
              act(5, p0=(KICK, 1.0, 0.0, 0.1))] * 4
-  trace = run(env, server, actions)
-  del trace
-  necks = env.physics.necks()
-  assert abs(necks[0]) <= math.pi / 2 + TOL
+  run(env, server, actions)
+  assert abs(env.physics.necks()[0]) <= math.pi / 2 + TOL
   # Three +54° neck turns from 0.2 rad reach the 90° stop.
   env2 = field()
   server2 = setup(env2, [[0.0, 0.0], [5.0, 5.0]], neck=[0.2])
@@ -451,18 +477,16 @@ def random_action(rng, server):
 
 @pytest.mark.parametrize("seed", range(6))
 def test_random_states_and_commands_match_the_transcription(seed):
-  """Each cycle from the env's own state: a split leaves pairs exactly touching, so a 1e-16
-  difference can decide whether they overlap in the next cycle, and free-running copies of
-  a crowd would part for that reason alone."""
+  """Random states and commands, each cycle from the env's own state (see `outcomes`)."""
   rng = np.random.default_rng(seed)
   keepers, takers = int(rng.integers(2, 6)), int(rng.integers(1, 5))
   env = field(keepers, takers)
   n = keepers + takers
-  kicks = collisions = 0
+  kicks = collisions = borderline = 0
   for _ in range(8):
-    # Start apart (a ball inside a player would not be a server state), in a 6 m box.
+    # Start apart (a ball inside a player would not be a server state), crowded.
     while True:
-      pos = rng.uniform(-3.0, 3.0, (n + 1, 2))
+      pos = rng.uniform(-1.0, 1.0, (n + 1, 2)) * 0.8 * math.sqrt(n + 1)
       d = np.hypot(*(pos[:, None] - pos[None]).transpose(2, 0, 1))
       reach = np.full((n + 1, n + 1), 0.6)
       reach[0, :] = reach[:, 0] = 0.385
@@ -477,6 +501,13 @@ def test_random_states_and_commands_match_the_transcription(seed):
       kicks += sum(1 for i in range(n) if action["command"][i] == KICK and math.hypot(
           server.pos[0][0] - server.pos[i + 1][0], server.pos[0][1] - server.pos[i + 1][1])
                    <= KICKABLE)
-      run(env, server, [action])
-      collisions += bool(server.collided)
-  assert kicks > 0 and collisions > 0            # the fuzz reached kicks and collisions
+      env.task.referee.reset()
+      assert not env.step(action).last()
+      touching, apart = outcomes(server, action)
+      if not same(touching, apart):
+        borderline += 1                  # ill-conditioned: either reading could be computed
+        continue
+      assert_same(env, touching)
+      collisions += bool(touching.collided)
+  assert kicks >= 3 and collisions >= 5          # the fuzz reached kicks and collisions
+  assert borderline <= 20                        # of 160 cycles

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from conftest import place
+from conftest import DASH, KICK, TURN, idle, place
 from keepaway_mj import params, tasks
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policies import DecisionPolicy
@@ -40,41 +40,51 @@ def test_decision_steps_happen_only_when_a_forward_has_the_ball():
     assert check.decisions > 20
 
 
+def placed(env, positions, headings):
+  """The task with the true state overwritten, stepped once so the observation shows it."""
+  env.reset()
+  place(env, positions, np.zeros_like(positions), headings, np.zeros(len(headings)))
+  return env.step(idle(env))
+
+
 def test_a_multi_kick_pass_is_one_decision():
   env = tasks.load(noise=False, seed=0)
-  env.reset()
   policy = AlwaysPass()
   team = Team(3, 2, 20.0, policy)
-  # The ball is on the far side of keeper 0 from its nearest teammate, so the pass must
-  # first take the ball round the body: at least two kicks.
-  positions = np.array([[0.7, 0.0], [0.0, 0.0], [-8.0, 0.0], [9.0, 9.0], [9.0, -9.0],
+  # The ball lies 1 m off keeper 0's left side, where a kick has f ≈ 0.66: a 13 m pass
+  # from there would need 112% of full power (over the 105% allowed), so the pass
+  # first kicks the ball in front of the body and sends it with a second kick.
+  positions = np.array([[-5.0, 1.0], [-5.0, 0.0], [8.0, 0.0], [9.0, 9.0], [9.0, -9.0],
                         [9.5, -8.0]])
-  place(env, positions, np.zeros((6, 2)), np.zeros(5))
-  step = env.step(np.zeros((5, 5)))
+  step = placed(env, positions, np.zeros(5))
   team.reset()
   kicks = 0
   while len(policy.calls) < 2:
-    commands, decisions = team.act(step.observation, env.task.cycle)
-    kicks += np.hypot(*commands[0, 2:4]) > 1e-6
-    step = env.step(commands)
+    for forward in team.plan(step.observation):
+      team.carry_out(forward, policy.decide(team.states[forward], forward, env.task.cycle))
+    action = team.send()
+    kicks += action["command"][0] == KICK and action["power"][0] > 0
+    step = env.step(action)
     assert not step.last()
   forwards = [f for f, _ in policy.calls]
   assert forwards[:2] == [0, 1]               # one decision by the passer, then the receiver's
   assert kicks >= 2
-  assert env.physics.positions()[0, 0] < -3.0   # the ball went to keeper 1
+  assert env.physics.positions()[0, 0] > 3.0   # the ball went to keeper 1
 
 
 def test_one_forward_goes_to_the_ball_and_the_others_get_open():
   env = tasks.load(noise=False, seed=0)
-  env.reset()
   team = Team(3, 2, 20.0, policies.Hold(3, 2))
   positions = np.array([[0.0, 0.0], [3.0, 0.0], [-6.0, 0.0], [0.0, 8.0], [9.0, 9.0],
                         [9.0, -9.0]])
-  place(env, positions, np.zeros((6, 2)), np.zeros(5))
-  step = env.step(np.zeros((5, 5)))
-  team.act(step.observation, env.task.cycle)
+  step = placed(env, positions, np.zeros(5))
+  team.reset()
+  assert team.plan(step.observation) == []
   assert team.modes[:3].tolist() == [GOTOBALL, GETOPEN, GETOPEN]
   assert team.modes[3:].tolist() == [GOTOBALL, GOTOBALL]
+  # One body command each: the ball-goer turns to the ball or runs at it.
+  action = team.send()
+  assert action["command"][0] in (DASH, TURN)
 
 
 def test_a_policy_returning_a_bad_action_is_reported():

@@ -1,23 +1,32 @@
-"""Vision: the limited cone, the 3 m rule, quantisation, the see period, and full vision."""
+"""Vision: the cone on body + neck, the 3 m rule, quantisation, the see period, and full vision."""
+
+import math
 
 import numpy as np
 import pytest
 
-from conftest import idle, place
+from conftest import TURN, idle, place
 from keepaway_mj import tasks
-from keepaway_mj.tasks.vision import LimitedVision, quantise_distance, see_schedule
+from keepaway_mj.tasks.vision import (LimitedVision, QuantisedVision, quantise_distance,
+                                      see_schedule)
 
 
 def quantised(d):
   return np.array([quantise_distance(x) for x in np.ravel(d)])
 
 
-def first_see(positions, headings, velocities=None):
+def first_see(positions, headings, velocities=None, necks=None, vision=LimitedVision):
   """The observation from the see every agent gets at reset."""
   positions = np.asarray(positions, float)
   velocities = np.zeros_like(positions) if velocities is None else np.asarray(velocities, float)
-  vision = LimitedVision(len(positions) - 1)
-  return vision.reset(np.random.default_rng(0), positions, velocities, np.asarray(headings, float))
+  headings = np.asarray(headings, float)
+  necks = np.zeros_like(headings) if necks is None else np.asarray(necks, float)
+  return vision(len(positions) - 1).reset(np.random.default_rng(0), positions, velocities,
+                                          headings, necks)
+
+
+def at(deg, r=8.0):
+  return r * np.array([math.cos(math.radians(deg)), math.sin(math.radians(deg))])
 
 
 def test_behind_beyond_3_m_is_unseen_but_2_m_behind_is_seen():
@@ -31,10 +40,69 @@ def test_behind_beyond_3_m_is_unseen_but_2_m_behind_is_seen():
 
 
 def test_the_cone_is_90_degrees_wide():
-  # Objects 8 m away at 44° and 46° off the heading.
-  at = lambda deg: 8.0 * np.array([np.cos(np.radians(deg)), np.sin(np.radians(deg))])
   obs = first_see([at(44.0), [0.0, 0.0], at(-46.0), at(-44.0)], [0.0, 3.0, 3.0])
   assert obs["visible"][0].tolist() == [True, True, False, True]
+
+
+def test_the_cone_follows_body_plus_neck():
+  # The ball 60° off the body: unseen with the neck straight, seen with it turned 30° toward it,
+  # unseen with it turned 30° away; a body turned to 30° with the neck back at −30° sees 0°.
+  positions = [at(60.0), [0.0, 0.0], [20.0, 20.0]]
+  assert not first_see(positions, [0.0, 0.0], necks=[0.0, 0.0])["visible"][0, 0]
+  assert first_see(positions, [0.0, 0.0], necks=[math.radians(30), 0.0])["visible"][0, 0]
+  assert not first_see(positions, [0.0, 0.0], necks=[math.radians(-30), 0.0])["visible"][0, 0]
+  obs = first_see([at(0.0), [0.0, 0.0], at(-50.0)], [math.radians(30), 0.0],
+                  necks=[math.radians(-30), 0.0])
+  assert obs["visible"][0].tolist() == [True, True, False]
+
+
+def test_the_neck_turned_by_a_command_moves_the_cone():
+  env = tasks.load("keepaway_3v2_limited", noise=False, seed=7)
+  env.reset()
+  positions = np.array([at(60.0), [0.0, 0.0], [-9, 9], [9, -9], [-9, -9], [9, 9.5]])
+  place(env, positions, np.zeros((6, 2)), np.zeros(5), np.zeros(5))
+  seen_straight = [env.step(idle(env)).observation["visible"][0, 0] for _ in range(3)]
+  action = idle(env)
+  action["neck"][0] = 30.0 / 180.0
+  env.step(action)
+  assert env.physics.necks()[0] == pytest.approx(math.radians(30))
+  seen_turned = [env.step(idle(env)).observation["visible"][0, 0] for _ in range(3)]
+  assert not any(seen_straight) and sum(seen_turned) == 2     # two sees in three cycles
+
+
+def test_quantised_vision_sees_all_round_but_quantised():
+  positions = [at(180.0, 8.0), [0.0, 0.0], at(100.0, 12.3), at(-60.0, 20.7)]
+  limited = first_see(positions, [0.0, 1.0, 2.0])
+  obs = first_see(positions, [0.0, 1.0, 2.0], vision=QuantisedVision)
+  assert not limited["visible"][0, 0] and not limited["visible"][0, 2]
+  assert obs["visible"].all()
+  for j, (deg, r) in zip((0, 2, 3), ((180.0, 8.0), (100.0, 12.3), (-60.0, 20.7))):
+    seen = obs["position"][0, j]
+    assert np.hypot(*seen) == pytest.approx(quantise_distance(r), abs=1e-9)
+    assert not np.allclose(seen, positions[j], atol=1e-3)     # not exact
+
+
+def test_quantised_vision_sees_only_on_its_schedule():
+  env = tasks.load("keepaway_3v2_quantised", noise=False, seed=9)
+  env.reset()
+  schedule = env.task._vision._schedule
+  positions = np.array([[5.0, 0.0], [0.0, 0.0], [-9, 9], [9, -9], [-9, -9], [9, 9.5]])
+  velocities = np.zeros((6, 2))
+  velocities[0] = [0.0, 0.5]                         # the ball moves: stale copies differ
+  place(env, positions, velocities, [np.pi, 0, 0, 0, 0])
+  last = None
+  for cycle in range(1, 31):
+    obs = env.step(idle(env)).observation
+    sees = schedule[cycle % 3]
+    np.testing.assert_array_equal(obs["visible"][:, 0], sees)
+    if sees[0]:
+      ball = env.physics.positions()[0]
+      assert np.hypot(*(obs["position"][0, 0] - ball)) < 0.06 * np.hypot(*ball) + 0.05
+      assert obs["age"][0, 0] == 0
+    else:
+      np.testing.assert_array_equal(obs["position"][0, 0], last)
+      assert obs["age"][0, 0] == 1
+    last = obs["position"][0, 0].copy()
 
 
 def test_quantisation_error_grows_with_distance():
@@ -47,6 +115,13 @@ def test_quantisation_error_grows_with_distance():
   # ln(d) is rounded to 0.1, so the relative error is at most about e^0.05 − 1 ≈ 5%.
   d = np.linspace(4, 28, 1000)
   assert np.max(np.abs(quantised(d) / d - 1)) < 0.06
+
+
+def test_the_quantisation_formula():
+  # d' = round(exp(round(ln d, 0.1)), 0.1)
+  for d in (0.7, 2.2, 5.5, 9.87, 14.2, 27.0):
+    expected = round(math.exp(round(math.log(d) / 0.1) * 0.1) / 0.1) * 0.1
+    assert quantise_distance(d) == pytest.approx(expected, abs=1e-12)
 
 
 def test_perceived_positions_carry_that_error():
@@ -64,20 +139,25 @@ def test_perceived_positions_carry_that_error():
   assert np.mean(near) > 0
 
 
-def test_directions_are_rounded_to_one_degree():
+def test_directions_are_rounded_to_one_degree_from_body_plus_neck():
   r = 10.0
   positions = [[r * np.cos(np.radians(10.3)), r * np.sin(np.radians(10.3))], [0.0, 0.0],
                [20.0, 20.0]]
   obs = first_see(positions, [0.0, 0.0])
   seen = obs["position"][0, 0]
   assert np.degrees(np.arctan2(seen[1], seen[0])) == pytest.approx(10.0, abs=1e-9)
+  # Seen from a body at 0.25° and a neck at 0.5°, 10.3° is 9.55° off, rounded to 10°: 10.75°.
+  obs = first_see(positions, [math.radians(0.25), 0.0], necks=[math.radians(0.5), 0.0])
+  seen = obs["position"][0, 0]
+  assert np.degrees(np.arctan2(seen[1], seen[0])) == pytest.approx(10.75, abs=1e-9)
 
 
-def test_sees_come_every_1_5_cycles_on_average():
+@pytest.mark.parametrize("name", ["keepaway_3v2_limited", "keepaway_3v2_quantised"])
+def test_sees_come_every_1_5_cycles_on_average(name):
   for phase in (0, 50, 100):
     schedule = see_schedule(np.array([phase]))
     assert schedule.sum() == 2                  # two sees in every three cycles
-  env = tasks.load("keepaway_3v2_limited", noise=False, seed=7)
+  env = tasks.load(name, noise=False, seed=7)
   env.reset()
   # Everyone within 3 m of everyone, so each see shows every object.
   positions = np.array([[0.0, 0.0], [1.2, 0], [-1.2, 0], [0, 1.2], [0, -1.2], [0.9, 0.9]])
@@ -113,23 +193,47 @@ def test_unseen_objects_keep_their_last_perception_and_age():
 def test_full_vision_is_exact_every_cycle():
   env = tasks.load(seed=3)
   env.reset()
-  for _ in range(5):
-    obs = env.step(np.random.default_rng(0).uniform(-1, 1, (5, 5))).observation
-    truth = env.physics.positions()
+  rng = np.random.default_rng(0)
+  for _ in range(20):
+    action = {"command": rng.integers(0, 4, 5), "power": rng.uniform(-1, 1, 5),
+              "direction": rng.uniform(-1, 1, 5), "neck": rng.uniform(-1, 1, 5)}
+    obs = env.step(action).observation
+    p = env.physics
+    # (physics.state() and velocities() round qvel·Δt·decay differently, by an ulp.)
     for agent in range(5):
-      np.testing.assert_array_equal(obs["position"][agent], truth)
-      np.testing.assert_array_equal(obs["velocity"][agent], env.physics.velocities())
+      np.testing.assert_array_equal(obs["position"][agent], p.positions())
+      np.testing.assert_allclose(obs["velocity"][agent], p.velocities(), rtol=0, atol=1e-15)
     assert obs["visible"].all() and not obs["age"].any()
-    np.testing.assert_array_equal(obs["self_heading"], env.physics.headings())
+    np.testing.assert_array_equal(obs["self_position"], p.positions()[1:])
+    np.testing.assert_allclose(obs["self_velocity"], p.velocities()[1:], rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(obs["self_heading"], p.headings())
+    np.testing.assert_array_equal(obs["self_neck"], p.necks())
 
 
-@pytest.mark.parametrize("name", ["keepaway_3v2", "keepaway_3v2_limited", "keepaway_4v3"])
+def test_the_observation_reports_stored_velocities():
+  env = tasks.load(seed=3, noise=False)
+  env.reset()
+  place(env, np.vstack([[0.0, 0.0], [[-8.0 + 4 * i, 8.0] for i in range(5)]]), np.zeros((6, 2)),
+        np.zeros(5))
+  action = idle(env)
+  action["command"][0] = 1
+  action["power"][0] = 1.0
+  obs = env.step(action).observation
+  np.testing.assert_allclose(obs["self_velocity"][0], [0.24, 0.0], atol=1e-12)  # 0.6 · 0.4
+
+
+@pytest.mark.parametrize("name", list(tasks.TASKS))
 def test_observation_spec_describes_the_observation_exactly(name):
   env = tasks.load(name, seed=0)
   spec = env.observation_spec()
-  for step in [env.reset(), env.step(idle(env)), env.step(idle(env))]:
+  turn = idle(env)
+  turn["command"][:] = TURN
+  turn["direction"][:] = 0.3
+  turn["neck"][:] = 0.2
+  for step in [env.reset(), env.step(idle(env)), env.step(turn)]:
     assert list(step.observation) == list(spec)
     for key, value in step.observation.items():
       assert value.shape == spec[key].shape and value.dtype == spec[key].dtype, key
   agents = env.task.players
   assert spec["position"].shape == (agents, agents + 1, 2)
+  assert spec["self_neck"].shape == (agents,)

@@ -72,6 +72,7 @@ class Constants(NamedTuple):
   intercept_backward_range: float
   hold_range_near: float
   hold_range_far: float
+  mark_fraction: float
 
 
 def make(region: float = params.COACH.region) -> np.ndarray:
@@ -130,4 +131,5 @@ def _values(region: float) -> Constants:
       intercept_backward_range=F.intercept_backward_range,
       hold_range_near=F.hold_range_near,
       hold_range_far=F.hold_range_far,
+      mark_fraction=F.mark_fraction,
   )

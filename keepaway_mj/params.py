@@ -149,6 +149,7 @@ class Framework:
   intercept_backward_range: float = 2.5  # m: dash backward to a point this close behind
   hold_range_near: float = 10.0         # the body-line tolerance doubles beyond this distance ...
   hold_range_far: float = 20.0          # ... and triples beyond this one
+  mark_fraction: float = 0.3            # a marking taker stands this far from its keeper toward the ball
 
 
 FRAMEWORK = Framework()

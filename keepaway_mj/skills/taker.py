@@ -17,8 +17,6 @@ from keepaway_mj.skills.holdball import hold_ball
 from keepaway_mj.skills.look import align_neck, neck_toward, search_ball
 from keepaway_mj.skills.movement import move_to, turn_toward
 
-MARK_FRACTION = 0.3     # of the way from the marked keeper toward the ball
-
 
 @njit(cache=True)
 def nearest(pos, x, y, first, last, skip):
@@ -76,8 +74,8 @@ def taker_command(me, pos, vel, ball_conf, heading, neck, keepers, c, out):
   else:
     holder = nearest(pos, bx, by, 1, takers_from, -1)
     mark = nearest(pos, mx, my, 1, takers_from, holder)
-    x = pos[mark, 0] + MARK_FRACTION * (bx - pos[mark, 0])
-    y = pos[mark, 1] + MARK_FRACTION * (by - pos[mark, 1])
+    x = pos[mark, 0] + c.mark_fraction * (bx - pos[mark, 0])
+    y = pos[mark, 1] + c.mark_fraction * (by - pos[mark, 1])
     move_to(mx, my, mvx, mvy, heading, x, y, False, c, out)
     skill = MARK
   neck_toward(heading, neck, speed, ball_angle, c, out)

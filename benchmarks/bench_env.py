@@ -3,7 +3,8 @@
   python benchmarks/bench_env.py [--cycles 20000] [--repeats 3]
 
 Prints cycles per second and the real-time factor (simulated s / wall s), the best
-of `repeats` runs, for zero and for random actions in both vision modes.
+of `repeats` runs, for idle players and for random valid actions (every player a
+random body command, power, direction and neck turn each cycle) in every vision.
 """
 
 import argparse
@@ -14,6 +15,7 @@ import numpy as np
 
 import keepaway_mj  # noqa: F401  (headless MUJOCO_GL)
 from keepaway_mj import params, tasks
+from keepaway_mj.tasks.vision import VISIONS
 
 
 def best_rate(run, cycles: int, repeats: int) -> float:
@@ -26,18 +28,25 @@ def best_rate(run, cycles: int, repeats: int) -> float:
   return best
 
 
+def random_actions(players: int, count: int, rng) -> list:
+  """`count` random valid actions: a uniform command 0–3 and uniform power, direction, neck."""
+  return [{"command": rng.integers(0, 4, players), "power": rng.uniform(-1, 1, players),
+           "direction": rng.uniform(-1, 1, players), "neck": rng.uniform(-1, 1, players)}
+          for _ in range(count)]
+
+
 def env_runner(vision: str, actions: str):
   env = tasks.load(vision=vision, seed=0)
   env.reset()
   players = env.task.players
-  zero = np.zeros((players, 5))
-  random = np.random.default_rng(0).uniform(-1, 1, (4096, players, 5))
-  env.step(zero)                       # compile the numba kernel outside the timing
+  idle = tasks.no_op(players)
+  random = random_actions(players, 4096, np.random.default_rng(0))
+  env.step(idle)                       # compile the numba kernels outside the timing
 
   def run(cycles):
-    if actions == "zero":
+    if actions == "idle":
       for _ in range(cycles):
-        env.step(zero)
+        env.step(idle)
     else:
       for i in range(cycles):
         env.step(random[i & 4095])
@@ -48,11 +57,10 @@ def bare_runner():
   env = tasks.load(seed=0)
   env.reset()
   model, data = env.physics.model.ptr, env.physics.data.ptr
-  substeps = params.TIMING.substeps
 
   def run(cycles):
     for _ in range(cycles):
-      mujoco.mj_step(model, data, substeps)
+      mujoco.mj_step(model, data)
   return run
 
 
@@ -61,10 +69,11 @@ def main():
   p.add_argument("--cycles", type=int, default=20000)
   p.add_argument("--repeats", type=int, default=3)
   args = p.parse_args()
-  cases = [("bare mj_step (10 substeps)", bare_runner())]
-  for vision in ("full", "limited"):
-    for actions in ("zero", "random"):
-      cases.append((f"env.step  vision={vision:7s} actions={actions}", env_runner(vision, actions)))
+  cases = [("bare mj_step (one Euler step a cycle)", bare_runner())]
+  for vision in VISIONS:
+    for actions in ("idle", "random"):
+      cases.append((f"env.step  vision={vision:9s} actions={actions}",
+                    env_runner(vision, actions)))
   print(f"{'what':45s} {'cycles/s':>10s} {'µs/cycle':>9s} {'real-time x':>12s}")
   for name, run in cases:
     rate = best_rate(run, args.cycles, args.repeats)

@@ -4,7 +4,7 @@
 
 Prints cycles per second and the real-time factor (simulated s / wall s) of the
 runner, the best of `repeats` runs, and where the time goes: the team's skills and
-decisions (`Team.plan`, `carry_out` and the policy), the task (`env.step` less physics),
+decisions (`Team.plan`, `carry_out`, `send` and the policy), the task (`env.step` less physics),
 and the physics.
 """
 
@@ -45,12 +45,13 @@ def breakdown(env, team, cycles):
     return wrapper
 
   team.plan, team.carry_out = timed("team", team.plan), timed("team", team.carry_out)
+  team.send = timed("team", team.send)
   team.policy.decide = timed("team", team.policy.decide)
   env.step, env.physics.step = timed("step", env.step), timed("physics", env.physics.step)
   runner = Runner(env, team)
   while runner.total_cycles < cycles:
     runner.run_episode()
-  for obj, names in ((team, ("plan", "carry_out")), (team.policy, ("decide",)),
+  for obj, names in ((team, ("plan", "carry_out", "send")), (team.policy, ("decide",)),
                      (env, ("step",)), (env.physics, ("step",))):
     for name in names:
       del obj.__dict__[name]
@@ -76,7 +77,7 @@ def main():
   print(f"policy={args.policy} vision={args.vision}: {rate:.0f} cycles/s, "
         f"{rate * params.TIMING.cycle_s:.0f}x real time ({1e6 / rate:.1f} µs/cycle)")
   print(f"  in the runner: team {act:.1f} µs, env.step without physics {task:.1f} µs, "
-        f"physics (mj_step x{params.TIMING.substeps}) {physics:.1f} µs")
+        f"physics (one mj_step and the collisions) {physics:.1f} µs")
 
 
 if __name__ == "__main__":

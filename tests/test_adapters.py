@@ -73,6 +73,13 @@ def test_the_same_seed_gives_the_same_episode():
   assert len(c[3]) != len(a[3]) or not np.array_equal(c[3], a[3])
 
 
+def test_reseeding_repeats_an_episode_although_headings_carry_over():
+  env = KeepawayEnv()
+  a = play(env, 11)
+  play(env, 12)                       # the coach keeps this episode's headings for the next
+  np.testing.assert_array_equal(play(env, 11)[3], a[3])
+
+
 @pytest.mark.parametrize("action,word", [(3, r"\[0, 2\]"), (-1, r"\[0, 2\]"), (1.0, "integer"),
                                          ("1", "integer"), (True, "integer")])
 def test_bad_actions_are_clear_errors(action, word):

@@ -18,10 +18,16 @@ def results(tmp_path_factory):
   return out, benchmarks.run(benchmarks.BenchmarksConfig(episodes=60, seed=3, out=str(out)))
 
 
-def test_hand_coded_beats_hold(results):
+def test_hand_coded_beats_random_beats_hold(results):
+  # Seed 3, 60 episodes: hold 3.15 ± 0.21 s, random 6.15 ± 0.37 s, hand 8.8 ± 1.08 s,
+  # hand-2005 11.5 ± 1.66 s: the 95% intervals are apart, as in the server.
   _, r = results
-  assert r["hand"]["mean_s"] - r["hand"]["ci95_s"] > r["hold"]["mean_s"] + r["hold"]["ci95_s"]
-  assert r["hand-2005"]["mean_s"] > r["hold"]["mean_s"]
+
+  def apart(better, worse):
+    return r[better]["mean_s"] - r[better]["ci95_s"] > r[worse]["mean_s"] + r[worse]["ci95_s"]
+
+  assert apart("hand", "random") and apart("random", "hold")
+  assert apart("hand-2005", "random")
 
 
 def test_json_schema(results):

@@ -1,5 +1,6 @@
 """The rerun replay, read back headless."""
 
+import pytest
 import rerun.chunk as chunk
 
 from keepaway_mj.experiments import benchmarks, replay
@@ -18,7 +19,7 @@ def test_recording_has_the_field_players_ball_and_decisions(tmp_path):
   cycles = sum(e.cycles for e in benchmarks.evaluate("hand", 2, seed=4, vision="limited"))
   rows = rows_by_entity(path)
   for entity in ("/field/ball", "/field/keepers", "/field/takers", "/field/headings",
-                 "/field/view_cones"):
+                 "/field/gaze", "/field/view_cones"):
     assert rows[entity] == cycles, entity
   assert rows["/field/boundary"] == 1
   assert rows["/decisions"] > 0
@@ -26,14 +27,16 @@ def test_recording_has_the_field_players_ball_and_decisions(tmp_path):
   assert not list(tmp_path.glob(".*partial"))
 
 
-def test_full_vision_has_no_view_cones(tmp_path):
-  path = replay.record(replay.ReplayConfig(policy="hold", episodes=1, seed=4,
+@pytest.mark.parametrize("vision", ["full", "quantised"])
+def test_360_degree_vision_has_no_view_cones_but_shows_where_players_look(tmp_path, vision):
+  path = replay.record(replay.ReplayConfig(policy="hold", episodes=1, seed=4, vision=vision,
                                             rerun=str(tmp_path / "r.rrd")))
-  assert "/field/view_cones" not in rows_by_entity(path)
+  rows = rows_by_entity(path)
+  assert "/field/view_cones" not in rows
+  assert rows["/field/gaze"] == rows["/field/headings"] > 0
 
 
 def test_replay_needs_an_rrd_path(tmp_path):
-  import pytest
   with pytest.raises(ValueError, match=".rrd"):
     replay.record(replay.ReplayConfig(episodes=1, rerun=str(tmp_path / "r.txt")))
 
@@ -56,7 +59,6 @@ def test_a_learning_recording_has_action_values_decisions_and_the_curve(tmp_path
 
 
 def test_a_failed_recording_leaves_no_file(tmp_path):
-  import pytest
   from keepaway_mj.views.rerun_view import recording
   with pytest.raises(RuntimeError):
     with recording(tmp_path / "x.rrd", "fail"):

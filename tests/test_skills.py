@@ -1,119 +1,342 @@
-"""Skills in constructed situations (noise off unless noted)."""
+"""Skills in constructed situations, played through the real task (noise off unless noted).
+
+Each skill is asked for a command from the true state, the command goes through
+`env.step`, and the outcome is checked against the server's rules: what the skill
+claims its command does is what the physics then does.
+"""
 
 import math
 
 import numpy as np
 import pytest
 
-from conftest import idle, place
-from keepaway_mj import params, tasks
+from conftest import DASH, KICK, NONE, TURN, command, idle, place
+from keepaway_mj import constants, params, tasks
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policy_space import Team
-from keepaway_mj.skills import HOLD, constants
-from keepaway_mj.skills.getopen import congestion, get_open, pass_blocked
-from keepaway_mj.skills.gotoball import ball_after, intercept
-from keepaway_mj.skills.passball import pass_ball
+from keepaway_mj.experiments.runner import Recorder, Runner
+from keepaway_mj.skills import FACE_BALL, HOLD
+from keepaway_mj.skills.getopen import congestion, get_open, get_open_command, pass_blocked
+from keepaway_mj.skills.gotoball import ball_after, go_to_ball, intercept, reach_radius
+from keepaway_mj.skills.holdball import hold_ball
+from keepaway_mj.skills.kicking import kick_to_spot
+from keepaway_mj.skills.look import neck_toward
+from keepaway_mj.skills.movement import move_to
+from keepaway_mj.skills.passball import pass_ball, pass_speed
+from keepaway_mj.skills.taker import taker_command
 
-C = constants.make(20.0)
+C = constants.make(20.0)[0]
+KICKABLE = params.KICKABLE_RADIUS
+FAR = [[-19.0, 19.0], [-14.0, 19.0], [14.0, 19.0], [19.0, 19.0]]   # bystanders, region 40
 
 
-def reach(t, v0=0.0):
-  """Metres a full dash covers in t cycles, summed cycle by cycle from the model's dynamics."""
-  total, v = 0.0, v0
-  for _ in range(t):
-    # A cycle starting at v covers V + (v − V)·step (damping within the cycle).
-    total += C.player_speed + (v - C.player_speed) * C.player_step
-    v = C.player_decay * v + C.dash_accel_full
-  return total
+def field(ball, me, ball_v=(0.0, 0.0), me_v=(0.0, 0.0), heading=0.0, noise=False, seed=0,
+          others=FAR):
+  """A 40 m task (room to run) with keeper 0 and the ball placed; everyone else far away."""
+  env = tasks.load(noise=noise, seed=seed, region=40.0)
+  env.reset()
+  positions = np.vstack([ball, me, others])
+  velocities = np.zeros_like(positions)
+  velocities[0], velocities[1] = ball_v, me_v
+  place(env, positions, velocities, np.r_[heading, np.zeros(4)], np.zeros(5))
+  return env
+
+
+def true_state(env):
+  return env.physics.positions().copy(), env.physics.velocities().copy(), env.physics.headings()
+
+
+def send(env, player, row):
+  """Steps the env with `row` = [command, power, direction, neck] for `player`, others idle."""
+  step = env.step(command(env, player, int(row[0]), row[1], row[2], row[3]))
+  assert not step.last(), "the constructed situation ended the episode"
+  return step
 
 
 def test_ball_prediction_matches_the_simulated_ball():
-  env = tasks.load(noise=False, seed=0)
-  env.reset()
-  positions = np.vstack([[-5.0, 2.0], [[-9.0 + 4 * i, 9.0] for i in range(5)]])
-  velocities = np.zeros((6, 2))
-  velocities[0] = [1.8, -0.6]
-  place(env, positions, velocities)
+  env = field([-5.0, 2.0], [0.0, -9.0], ball_v=[1.8, -0.6])
   for t in range(1, 8):
     env.step(idle(env))
-    expected = ball_after(-5.0, 2.0, 1.8, -0.6, t, C)
-    np.testing.assert_allclose(env.physics.positions()[0], expected, atol=1e-9)
+    np.testing.assert_allclose(env.physics.positions()[0], ball_after(-5.0, 2.0, 1.8, -0.6, t, C),
+                               atol=1e-9)
 
 
-@pytest.mark.parametrize("me,ball_v", [((10.0, 5.0), (2.0, 0.0)), ((-3.0, -6.0), (0.5, 1.5)),
-                                       ((0.5, 0.5), (0.0, 0.0)), ((8.0, -1.0), (-2.5, 0.3))])
-def test_interception_is_reachable_in_time_and_no_earlier_point_is(me, ball_v):
-  t, x, y = intercept(me[0], me[1], 0.0, 0.0, 0.0, 0.0, ball_v[0], ball_v[1], C)
-  assert t <= C.intercept_horizon
-  slack = C.kickable_radius - 0.1
-  assert math.hypot(x - me[0], y - me[1]) <= reach(t) + slack + 1e-9
-  for earlier in range(t):
-    bx, by = ball_after(0.0, 0.0, ball_v[0], ball_v[1], earlier, C)
-    assert math.hypot(bx - me[0], by - me[1]) > reach(earlier) + slack
+@pytest.mark.parametrize("ball,target", [((0.6, 0.3), (2.0, -1.0)), ((0.2, -0.9), (-0.9, 0.2)),
+                                         ((-0.8, 0.1), (0.0, 0.9))])
+def test_a_kick_to_a_spot_lands_there_next_cycle(ball, target):
+  env = field(ball, [0.0, 0.0], heading=0.4)
+  out = np.zeros(4)
+  need = kick_to_spot(0.0, 0.0, 0.4, ball[0], ball[1], 0.0, 0.0, target[0], target[1], C, out)
+  assert 0.0 < need <= 1.0 and out[0] == KICK
+  send(env, 0, out)
+  np.testing.assert_allclose(env.physics.positions()[0], target, atol=1e-9)
 
 
-def test_a_full_dash_does_get_there_in_time():
+@pytest.mark.parametrize("distance", [6.0, 10.0, 15.0, -10.0])
+def test_a_pass_leaves_at_pass_speed_and_arrives_at_1_2_m_per_cycle(distance):
+  # v0 = 1.2 + D·0.06: a ball at stored speed v has covered (v0 − v)/0.06 m, so it is
+  # at 1.2 m/cycle just as it has covered D.  -10: a pass straight back through the body.
+  env = field([0.7, 0.0], [0.0, 0.0])
+  out = np.zeros(4)
+  assert pass_ball(0.0, 0.0, 0.0, 0.0, 0.0, 0.7, 0.0, 0.0, 0.0, distance, 0.0, False, C, out)
+  v0 = pass_speed(abs(distance - 0.7), C)
+  assert v0 == pytest.approx(1.2 + abs(distance - 0.7) * 0.06)
+  send(env, 0, out)
+  start = np.array([0.7, 0.0])
+  covered, speed = [], []
+  for _ in range(12):                     # the ball passes the teammate before it leaves
+    pos, vel, _ = true_state(env)
+    assert pos[0, 1] == pytest.approx(0.0, abs=1e-9)          # straight at the teammate
+    covered.append(np.hypot(*(pos[0] - start)))
+    speed.append(np.hypot(*vel[0]))
+    send(env, 0, np.zeros(4))
+  covered, speed = np.array(covered), np.array(speed)
+  assert covered[0] == pytest.approx(v0, abs=1e-9)             # one kick sent it at v0
+  np.testing.assert_allclose(speed, v0 - 0.06 * covered, atol=1e-9)
+  arrived = np.argmax(covered >= abs(distance - 0.7))
+  assert covered[arrived] >= abs(distance - 0.7)
+  assert 1.2 - 0.06 * speed[arrived] / 0.94 <= speed[arrived] <= 1.2 + 1e-9
+
+
+@pytest.mark.xfail(strict=True, reason="passball.py: a resting ball whose front spot is out of one "
+                   "kick's reach gets freeze_ball, a zero-power kick, every cycle: the pass stalls")
+def test_a_pass_from_a_weak_spot_first_brings_the_ball_in_front_then_arrives():
+  # The ball 1 m behind the body: a kick there has f ≈ 0.53, too weak for a 15 m pass
+  # (it would need more than 105% of full power), so the first kick only repositions it.
+  env = field([-1.0, 0.0], [0.0, 0.0])
+  target = np.array([15.0, 0.0])
+  out = np.zeros(4)
+  sent, kicks = [], 0
+  for _ in range(6):
+    pos, vel, head = true_state(env)
+    if np.hypot(*(pos[0] - pos[1])) > KICKABLE:
+      break
+    sent.append(pass_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], pos[0, 0],
+                          pos[0, 1], vel[0, 0], vel[0, 1], target[0], target[1], False, C, out))
+    kicks += out[0] == KICK
+    send(env, 0, out)
+  assert sent[0] is False and sent[-1] is True and kicks >= 2
+  speeds, closest = [], math.inf
+  for _ in range(40):
+    pos, vel, _ = true_state(env)
+    d = np.hypot(*(pos[0] - target))
+    if d < closest:
+      closest, at = d, np.hypot(*vel[0])
+    env.step(idle(env))
+  assert closest < 1.0 and at == pytest.approx(1.2, abs=0.1)
+
+
+INTERCEPTIONS = [  # me, heading, ball, ball velocity, my velocity
+    ((6.0, 4.0), 0.0, (0.0, 0.0), (1.5, 0.0), (0.0, 0.0)),
+    ((6.0, 4.0), math.pi, (0.0, 0.0), (1.5, 0.0), (0.0, 0.0)),     # facing away: turn first
+    ((-3.0, -6.0), 1.0, (0.0, -8.0), (0.5, 1.5), (0.0, 0.0)),
+    ((8.0, -1.0), -2.0, (5.0, 0.0), (-1.5, 0.3), (0.0, 0.0)),      # a chase from behind
+    ((3.0, 0.0), math.pi / 2, (0.0, 0.0), (0.0, 0.0), (0.0, 0.0)),
+    ((2.0, -2.0), 2.5, (-2.0, 0.0), (1.2, -0.9), (0.0, 0.0)),
+    ((0.0, -7.0), 0.0, (-8.0, 0.0), (2.0, -0.8), (0.5, 0.0)),      # already running
+]
+
+
+@pytest.mark.parametrize("me,heading,ball,ball_v,me_v", INTERCEPTIONS)
+def test_interception_time_is_what_the_players_own_commands_take(me, heading, ball, ball_v, me_v):
+  t, x, y = intercept(me[0], me[1], me_v[0], me_v[1], heading, ball[0], ball[1], ball_v[0],
+                      ball_v[1], C)
+  assert t <= C["intercept_horizon"]
+  np.testing.assert_allclose((x, y), ball_after(*ball, *ball_v, t, C), atol=1e-12)
+  env = field(ball, me, ball_v, me_v, heading)
+  out = np.zeros(4)
+  for cycles in range(2 * C["intercept_horizon"]):
+    pos, vel, head = true_state(env)
+    if np.hypot(*(pos[0] - pos[1])) <= reach_radius(C):
+      break
+    go_to_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], pos[0, 0], pos[0, 1],
+               vel[0, 0], vel[0, 1], C, out)
+    assert out[0] in (DASH, TURN)
+    send(env, 0, out)
+  assert abs(cycles - t) <= 1, (cycles, t)
+
+
+def test_interception_past_the_horizon_says_so():
+  # A fast ball running away from a player 15 m behind it.
+  t, x, y = intercept(-15.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.5, 0.0, C)
+  assert t == C["intercept_horizon"] + 1
+  np.testing.assert_allclose((x, y), ball_after(0.0, 0.0, 2.5, 0.0, t - 1, C))
+
+
+def test_a_player_facing_away_turns_before_it_dashes():
+  env = field([-15.0, -15.0], [0.0, 0.0], heading=math.pi)
+  out, commands = np.zeros(4), []
+  for _ in range(6):
+    pos, vel, head = true_state(env)
+    move_to(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], 8.0, 0.0, False, C, out)
+    commands.append(out[0])
+    before = pos[1].copy()
+    send(env, 0, out)
+    if out[0] == TURN:
+      np.testing.assert_array_equal(env.physics.positions()[1], before)   # a turn does not move
+  # At rest a player turns up to 180° in a cycle: one turn, then it runs along its body.
+  assert commands == [TURN] + [DASH] * 5
+  assert env.physics.headings()[0] == pytest.approx(0.0, abs=1e-9)
+  assert env.physics.positions()[1, 1] == pytest.approx(0.0, abs=1e-9)
+  assert env.physics.positions()[1, 0] > 3.0
+
+
+def test_a_running_player_needs_several_turns_to_turn_round():
+  # Stored speed 0.4 m/cycle: a turn is divided by 1 + 5·0.4, at most 60° a cycle.
+  env = field([-15.0, -15.0], [0.0, 0.0], me_v=(0.4, 0.0), heading=0.0)
+  out, commands, headings = np.zeros(4), [], []
+  for _ in range(8):
+    pos, vel, head = true_state(env)
+    move_to(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], -8.0, 0.0, False, C, out)
+    commands.append(out[0])
+    headings.append(head[0])
+    send(env, 0, out)
+  turns = commands.index(DASH)
+  assert turns >= 2 and all(c == TURN for c in commands[:turns])
+  assert math.degrees(abs(headings[1] - headings[0])) == pytest.approx(60.0, abs=1e-6)
+
+
+@pytest.mark.parametrize("degrees,expected", [(6.0, DASH), (8.0, TURN), (-6.5, DASH), (-7.5, TURN)])
+def test_move_to_dashes_only_within_7_degrees_of_the_body(degrees, expected):
+  out = np.zeros(4)
+  a = math.radians(degrees)
+  move_to(0.0, 0.0, 0.0, 0.0, 0.0, 6.0 * math.cos(a), 6.0 * math.sin(a), False, C, out)
+  assert out[0] == expected
+
+
+def test_an_interception_dashes_to_a_point_near_the_body_line():
+  out = np.zeros(4)
+  # 3 m ahead, 0.8 m off the line: 15° off, but within 0.9 × 1.085 m of the body line.
+  move_to(0.0, 0.0, 0.0, 0.0, 0.0, 3.0, 0.8, True, C, out)
+  assert out[0] == DASH
+  move_to(0.0, 0.0, 0.0, 0.0, 0.0, 3.0, 0.8, False, C, out)
+  assert out[0] == TURN
+  move_to(0.0, 0.0, 0.0, 0.0, 0.0, 3.0, 1.2, True, C, out)      # 1.2 m off: turn
+  assert out[0] == TURN
+
+
+def test_holdball_keeps_the_ball_kickable_with_no_opponent_near():
+  env = field([0.5, 0.2], [0.0, 0.0], noise=True, seed=3)
+  out, commands = np.zeros(4), []
+  for _ in range(100):
+    pos, vel, head = true_state(env)
+    assert np.hypot(*(pos[0] - pos[1])) <= KICKABLE
+    hold_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], pos[0, 0], pos[0, 1],
+              vel[0, 0], vel[0, 1], pos[5, 0], pos[5, 1], C["hold_distance"], C, out)
+    commands.append(out[0])
+    send(env, 0, out)
+  pos = env.physics.positions()
+  # No opponent within 5 m: the ball rests 0.875 m straight ahead, and the player only turns.
+  h = env.physics.headings()[0]
+  spot = pos[1] + C["hold_distance"] * np.array([math.cos(h), math.sin(h)])
+  assert np.hypot(*(pos[0] - spot)) <= C["hold_turn_distance"]
+  assert commands.count(KICK) <= 5 and set(commands) <= {KICK, TURN}
+
+
+def test_holdball_puts_the_ball_on_the_far_side_of_the_opponent_in_one_kick():
+  others = [[3.0, 0.0], [-14.0, 19.0], [14.0, 19.0], [19.0, 19.0]]   # keeper 1 plays the opponent
+  env = field([0.6, 0.3], [0.0, 0.0], others=others)
+  out = np.zeros(4)
+  hold_ball(0.0, 0.0, 0.0, 0.0, 0.0, 0.6, 0.3, 0.0, 0.0, 3.0, 0.0, C["hold_distance"], C, out)
+  assert out[0] == KICK
+  send(env, 0, out)
+  np.testing.assert_allclose(env.physics.positions()[0], [-C["hold_distance"], 0.0], atol=1e-9)
+  # On the spot but still rolling: a second kick stops it there; then, with the ball
+  # resting on the spot, the body turns away from the opponent.
+  commands = []
+  for _ in range(2):
+    pos, vel, head = true_state(env)
+    hold_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], pos[0, 0], pos[0, 1],
+              vel[0, 0], vel[0, 1], 3.0, 0.0, C["hold_distance"], C, out)
+    commands.append(out[0])
+    send(env, 0, out)
+    np.testing.assert_allclose(env.physics.positions()[0], [-C["hold_distance"], 0.0],
+                               atol=1e-9)
+  assert commands == [KICK, TURN]
+  assert abs(env.physics.headings()[0]) == pytest.approx(math.pi, abs=1e-9)
+
+
+def taker_situation():
+  """Taker 0 at the origin with the ball kickable on its left, taker 1 3 m off facing away,
+  keeper 0 2.5 m off, the other keepers far."""
   env = tasks.load(noise=False, seed=0)
   env.reset()
-  me = np.array([6.0, 4.0])
-  t, x, y = intercept(me[0], me[1], 0.0, 0.0, 0.0, 0.0, 1.5, 0.0, C)
-  positions = np.vstack([[-9.0, -9.0], me, [[-9.0 + 4 * i, 9.0] for i in range(4)]])
-  place(env, positions, np.zeros((6, 2)))
+  positions = np.array([[-0.2, 0.6], [-2.5, 0.5], [-8.0, 8.0], [8.0, -8.0], [0.0, 0.0],
+                        [0.0, 3.0]])
+  place(env, positions, np.zeros((6, 2)), [0.0, 0.0, 0.0, 0.0, math.pi / 2], np.zeros(5))
+  return env
+
+
+def takers_rows(env):
+  pos, vel, head = true_state(env)
+  necks = env.physics.necks()
+  rows, skills = np.zeros((2, 4)), []
+  for j in range(2):
+    skills.append(taker_command(4 + j, pos, vel, 1.0, head[3 + j], necks[3 + j], 3, C, rows[j]))
+  return rows, skills
+
+
+def test_the_nearest_taker_holds_the_ball_at_0_595_m_and_the_other_turns_to_it():
+  env = taker_situation()
+  rows, skills = takers_rows(env)
+  assert skills == [HOLD, FACE_BALL]
+  assert rows[0, 0] == KICK and rows[1, 0] == TURN
   action = idle(env)
-  action[0, :2] = (np.array([x, y]) - me) / np.hypot(*(np.array([x, y]) - me))
-  for _ in range(t):
-    env.step(action)
-  assert np.hypot(*(env.physics.positions()[1] - [x, y])) <= C.kickable_radius - 0.1 + 1e-6
+  for j in range(2):
+    for k, key in enumerate(("command", "power", "direction", "neck")):
+      action[key][3 + j] = rows[j, k]
+  env.step(action)
+  pos, head = env.physics.positions(), env.physics.headings()
+  # holdBall(0.3): the ball 0.595 m from the taker, on the side away from the nearest keeper.
+  assert np.hypot(*(pos[0] - pos[4])) == pytest.approx(C["taker_hold_distance"], abs=1e-9)
+  away = pos[4] - pos[1]
+  assert np.dot(pos[0] - pos[4], away) / np.hypot(*away) == pytest.approx(
+      C["taker_hold_distance"], abs=1e-9)
+  # The second taker now faces the ball as it was (a turn at rest reaches any angle).
+  assert head[4] == pytest.approx(math.atan2(0.6 - 3.0, -0.2 - 0.0), abs=1e-9)
+  assert pos[5] == pytest.approx([0.0, 3.0])
 
 
-def play_pass(env, passer_pos, ball_pos, target, heading=0.0):
-  """Keeper 0 passes to `target` with PassBall until the ball leaves it; returns kicks, speeds."""
-  positions = np.vstack([ball_pos, passer_pos, [[-9.0 + 4 * i, 9.5] for i in range(4)]])
-  place(env, positions, np.zeros((6, 2)), np.full(5, heading))
-  kicks, speeds, xs = 0, [], []
-  for _ in range(60):
-    pos, vel, head = env.physics.state()
-    action = idle(env)
-    if np.hypot(*(pos[0] - pos[1])) <= params.KICKABLE_RADIUS:
-      kx, ky, _ = pass_ball(pos[1, 0], pos[1, 1], head[0], pos[0, 0], pos[0, 1], vel[0, 0],
-                            vel[0, 1], target[0], target[1], C)
-      action[0, 2:4] = kx, ky
-      kicks += np.hypot(kx, ky) > 1e-6
-    env.step(action)
-    speeds.append(np.hypot(*env.physics.velocities()[0]))
-    xs.append(env.physics.positions()[0].copy())
-  return kicks, np.array(speeds), np.array(xs)
+def test_takers_never_both_hold_the_ball():
+  class Count(Recorder):
+    cycles = both_near = both_hold = 0
+
+    def on_cycle(self, runner):
+      pos = runner.env.physics.positions()
+      self.cycles += 1
+      self.both_near += np.all(np.hypot(*(pos[4:] - pos[0]).T) <= KICKABLE)
+      self.both_hold += np.sum(runner.team.modes[3:] == HOLD) > 1
+
+  count = Count()
+  Runner(tasks.load(seed=8), Team(3, 2, 20.0, policies.make("hand", 3, 2, seed=0)),
+         [count]).run(20)
+  assert count.both_hold == 0
+  # The second taker stands off: both on the ball in 1.1% of 1848 cycles (seed 8).
+  assert count.both_near < 0.02 * count.cycles
 
 
-def arrival_speed(xs, speeds, target):
-  """Ball speed where the ball passes closest to the target."""
-  return speeds[np.argmin(np.linalg.norm(xs - target, axis=1))]
-
-
-@pytest.mark.parametrize("distance", [6.0, 10.0, 15.0])
-def test_a_pass_arrives_at_about_1_2_m_per_cycle(distance):
-  env = tasks.load(noise=False, seed=0, region=40.0)
-  env.reset()
-  target = np.array([distance, 0.0])
-  kicks, speeds, xs = play_pass(env, [0.0, 0.0], [0.7, 0.0], target)
-  assert kicks == 1
-  assert np.min(np.linalg.norm(xs - target, axis=1)) < 0.8
-  assert arrival_speed(xs, speeds, target) == pytest.approx(1.2, abs=0.1)
-
-
-def test_a_pass_behind_the_passer_takes_several_kicks_and_still_arrives():
-  env = tasks.load(noise=False, seed=0, region=40.0)
-  env.reset()
-  target = np.array([-10.0, 0.0])                # the ball is on the far side of the passer
-  kicks, speeds, xs = play_pass(env, [0.0, 0.0], [0.7, 0.0], target)
-  assert kicks >= 2
-  assert np.min(np.linalg.norm(xs - target, axis=1)) < 1.0
-  assert arrival_speed(xs, speeds, target) == pytest.approx(1.2, abs=0.2)
+@pytest.mark.parametrize("turn,target", [(60.0, 150.0), (60.0, -170.0), (-30.0, -100.0),
+                                         (0.0, 45.0), (120.0, 100.0)])
+def test_neck_toward_points_body_plus_neck_at_the_target_within_90_degrees(turn, target):
+  env = field([-15.0, -15.0], [0.0, 0.0])
+  place(env, necks=[math.radians(-40.0), 0.0, 0.0, 0.0, 0.0])
+  out = np.array([TURN, 0.0, turn / 180.0, 0.0])
+  neck_toward(0.0, math.radians(-40.0), 0.0, math.radians(target), C, out)
+  send(env, 0, out)
+  body, neck = env.physics.headings()[0], env.physics.necks()[0]
+  assert body == pytest.approx(math.radians(turn), abs=1e-9)
+  assert abs(neck) <= math.pi / 2 + 1e-12
+  off = math.degrees(math.remainder(math.radians(target - turn), 2 * math.pi))
+  if abs(off) <= 90.0:
+    assert math.remainder(body + neck - math.radians(target), 2 * math.pi) == pytest.approx(
+        0.0, abs=1e-9)
+  else:
+    assert math.degrees(neck) == pytest.approx(math.copysign(90.0, off), abs=1e-9)
 
 
 def test_getopen_never_picks_a_blocked_point_while_an_open_one_exists():
   rng = np.random.default_rng(4)
-  half, n = C.getopen_half_span, C.getopen_grid
+  half, n = C["getopen_half_span"], C["getopen_grid"]
   grid = [(-half + 2 * half * a / (n - 1), -half + 2 * half * b / (n - 1))
           for a in range(n) for b in range(n)]
   centre_fallbacks = 0
@@ -143,37 +366,21 @@ def test_pass_cone_geometry():
   assert not pass_blocked(0.0, 0.0, 10.0, 0.0, pos, 4, C)    # beyond the receiver
 
 
-def test_holdball_keeps_the_ball_from_one_chasing_taker():
-  env = tasks.load(keepers=2, takers=1, noise=True, seed=3)
+def test_getopen_runs_to_its_point_then_faces_the_ball():
+  env = tasks.load(noise=False, seed=0)
   env.reset()
-  team = Team(2, 1, 20.0, policies.Hold(2, 1))
-  positions = np.array([[0.8, 0.0], [0.0, 0.0], [8.0, 8.0], [-4.0, 0.0]])
-  place(env, positions, np.zeros((4, 2)), np.zeros(3))
-  step = env.step(idle(env))
-  held = 0
-  for _ in range(30):
-    pos = env.physics.positions()
-    if np.hypot(*(pos[0] - pos[1])) > params.KICKABLE_RADIUS or step.last():
-      break
-    held += 1
-    step = env.step(team.act(step.observation, env.task.cycle)[0])
-  assert held == 30, f"kept the ball only {held} cycles"
-  assert env.task.referee.taken_counter < 4
-
-
-def test_takers_never_both_hold_the_ball():
-  env = tasks.load(seed=8)
-  team = Team(3, 2, 20.0, policies.make("hand", 3, 2, seed=0))
-  cycles = both_in_range = 0
-  for _ in range(20):
-    step = env.reset()
-    team.reset()
-    while not step.last():
-      commands, _ = team.act(step.observation, env.task.cycle)
-      assert np.sum(team.modes[3:] == HOLD) <= 1
-      step = env.step(commands)
-      pos = env.physics.positions()
-      both_in_range += np.all(np.hypot(*(pos[4:] - pos[0]).T) <= params.KICKABLE_RADIUS)
-      cycles += 1
-  # The second taker backs off: both stand on the ball in under 2% of cycles.
-  assert both_in_range < 0.02 * cycles
+  # Keeper 1 (object 2) starts 4 m from its point, the ball with keeper 0 at (-6, -6).
+  pos = np.array([[-5.5, -6.0], [-6.0, -6.0], [0.0, 0.0], [9.0, 9.0], [-9.0, 9.0], [9.0, -9.0]])
+  place(env, pos, np.zeros((6, 2)), [0.0, math.pi, 0.0, 0.0, 0.0], np.zeros(5))
+  point = get_open(2, pos, -5.5, -6.0, 4, C)
+  out, commands = np.zeros(4), []
+  for _ in range(25):
+    p, v, h = true_state(env)
+    get_open_command(2, p, v, h[1], -5.5, -6.0, 4, C, out)
+    commands.append(out[0])
+    send(env, 1, out)
+  p, h = env.physics.positions(), env.physics.headings()
+  assert np.hypot(*(p[2] - point)) <= C["getopen_face_range"]
+  assert DASH in commands and commands[-1] == NONE
+  face = math.atan2(p[0, 1] - p[2, 1], p[0, 0] - p[2, 0])
+  assert abs(math.remainder(h[1] - face, 2 * math.pi)) <= C["move_angle"] + 1e-9

@@ -36,8 +36,9 @@ class KeepawayEnv(gymnasium.Env):
     if render_mode is not None:
       raise ValueError(f"KeepawayEnv does not render; got render_mode={render_mode!r} "
                        "(record a replay with `python train.py replay` instead)")
-    self._env = tasks.load(keepers=keepers, takers=takers, region=region, vision=vision,
-                           noise=noise, time_limit=time_limit, seed=None)
+    self._config = dict(keepers=keepers, takers=takers, region=region, vision=vision,
+                        noise=noise, time_limit=time_limit)
+    self._env = tasks.load(**self._config, seed=None)
     self.keepers = keepers
     self.team = Team(keepers, takers, float(region), policy=None)
     self.runner = Runner(self._env, self.team)
@@ -56,7 +57,10 @@ class KeepawayEnv(gymnasium.Env):
   def reset(self, *, seed=None, options=None):
     super().reset(seed=seed)
     if seed is not None:
-      self._env.task.random = np.random.default_rng(seed)
+      # A fresh task, not just a fresh random stream: the coach carries the players'
+      # headings over from the last episode, so only a new task repeats an episode.
+      self._env = tasks.load(**self._config, seed=seed)
+      self.runner = Runner(self._env, self.team)
     while True:
       self._game = self.runner.play()
       try:

@@ -2,42 +2,50 @@
 
 Needs the optional extra: `pip install keepaway-mj[pettingzoo]`.
 
-Agents: keeper_0.., taker_0..  Each acts every cycle with the task's low-level
-`Box(5)` command [dash_x, dash_y, kick_x, kick_y, turn] and observes its own row of the
-task's observation, flattened: perceived positions and velocities of every object,
-visibility, age (capped at NEVER_SEEN), then its own position, velocity and heading.
+Agents: keeper_0.., taker_0..  Each acts every cycle with its own row of the task's
+action, as a dict: `command` (Discrete(4): 0 none, 1 dash, 2 turn, 3 kick), and
+`power`, `direction`, `neck`, each a Box(-1, 1, ()) (×100 power, ×180°; see
+`keepaway_mj.tasks.Keepaway`).  It observes its own row of the task's observation,
+flattened: perceived positions and velocities of every object, visibility, age
+(capped at NEVER_SEEN), then its own position, velocity, heading and neck angle.
 Rewards are the task's (−1 keepers, +1 takers when the ball is taken or out).
 Everyone terminates on taken or out and truncates at the time limit.
 """
 
 import functools
 import math
+import numbers
+from collections.abc import Mapping
 
 import gymnasium
 import numpy as np
 from pettingzoo import ParallelEnv
 
 from keepaway_mj import params, tasks
+from keepaway_mj.tasks.keepaway import ACTION_FIELDS
 
 NEVER_SEEN = 1e6        # the age reported for an object not yet seen (the task says inf)
 OBSERVATION_KEYS = ("position", "velocity", "visible", "age", "self_position", "self_velocity",
-                    "self_heading")
+                    "self_heading", "self_neck")
 
 
 class KeepawayParallelEnv(ParallelEnv):
   """Every player of the keepaway task as a PettingZoo agent."""
 
   metadata = {"name": "keepaway_mj_v0", "render_modes": []}
+  render_mode = None
 
   def __init__(self, keepers: int = 3, takers: int = 2, region: float = params.COACH.region,
                vision: str = "full", noise: bool = True, time_limit: float = math.inf):
-    self._env = tasks.load(keepers=keepers, takers=takers, region=region, vision=vision,
-                           noise=noise, time_limit=time_limit, seed=None)
+    self._config = dict(keepers=keepers, takers=takers, region=region, vision=vision,
+                        noise=noise, time_limit=time_limit)
+    self._env = tasks.load(**self._config, seed=None)
     self.possible_agents = [f"keeper_{i}" for i in range(keepers)] + [
         f"taker_{j}" for j in range(takers)]
     self.agents = []
     objects = keepers + takers + 1
-    self._size = objects * 6 + 5
+    self._size = objects * 6 + 6
+    self._action = tasks.no_op(len(self.possible_agents))
 
   @functools.lru_cache(maxsize=None)
   def observation_space(self, agent):
@@ -45,7 +53,9 @@ class KeepawayParallelEnv(ParallelEnv):
 
   @functools.lru_cache(maxsize=None)
   def action_space(self, agent):
-    return gymnasium.spaces.Box(-1.0, 1.0, (5,), np.float64)
+    unit = gymnasium.spaces.Box(-1.0, 1.0, (), np.float64)
+    return gymnasium.spaces.Dict({"command": gymnasium.spaces.Discrete(4), "power": unit,
+                                  "direction": unit, "neck": unit})
 
   def _observations(self, observation) -> dict:
     age = np.minimum(observation["age"], NEVER_SEEN)
@@ -53,23 +63,55 @@ class KeepawayParallelEnv(ParallelEnv):
                       observation["velocity"].reshape(len(age), -1),
                       observation["visible"].astype(float), age,
                       observation["self_position"], observation["self_velocity"],
-                      observation["self_heading"][:, None]])
+                      observation["self_heading"][:, None], observation["self_neck"][:, None]])
     return {a: rows[i] for i, a in enumerate(self.possible_agents) if a in self.agents}
 
   def reset(self, seed=None, options=None):
     if seed is not None:
-      self._env.task.random = np.random.default_rng(seed)
+      # A fresh task, not just a fresh random stream: the coach carries the players'
+      # headings over from the last episode, so only a new task repeats an episode.
+      self._env = tasks.load(**self._config, seed=seed)
     self.agents = list(self.possible_agents)
     step = self._env.reset()
     return self._observations(step.observation), {a: {} for a in self.agents}
 
-  def step(self, actions):
-    if not self.agents:
-      raise RuntimeError("the episode is over: call reset()")
+  def _fill(self, actions) -> None:
+    """Copies each agent's dict into the task's action arrays; raises ValueError naming it."""
+    if not isinstance(actions, Mapping):
+      raise ValueError(f"actions must be a dict from agent name to its action dict, got "
+                       f"{type(actions).__name__}")
+    unknown = sorted(map(str, set(actions) - set(self.agents)))
+    if unknown:
+      raise ValueError(f"actions for unknown or finished agents {unknown}; live: {self.agents}")
     missing = [a for a in self.agents if a not in actions]
     if missing:
       raise ValueError(f"no action for {missing}; every live agent acts every cycle")
-    step = self._env.step(np.array([actions[a] for a in self.possible_agents], float))
+    for i, agent in enumerate(self.possible_agents):
+      act = actions[agent]
+      if not isinstance(act, Mapping) or set(act) != set(ACTION_FIELDS):
+        got = sorted(map(str, act)) if isinstance(act, Mapping) else type(act).__name__
+        raise ValueError(f"{agent}: an action must be a dict with keys {list(ACTION_FIELDS)}, "
+                         f"got {got}")
+      for key in ACTION_FIELDS:
+        value = act[key]
+        if np.ndim(value) != 0:
+          raise ValueError(f"{agent}: {key} must be a scalar, got shape {np.shape(value)}")
+        value = value.item() if isinstance(value, np.ndarray) else value
+        if key == "command":
+          if (isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral)
+              or not 0 <= value <= 3):
+            raise ValueError(f"{agent}: command must be an integer 0 (none), 1 (dash), 2 (turn) "
+                             f"or 3 (kick), got {value!r}")
+        elif (isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real)
+              or not -1.0 <= value <= 1.0):
+          raise ValueError(f"{agent}: {key} must be a finite number in [-1, 1], got {value!r}")
+        self._action[key][i] = value
+
+  def step(self, actions):
+    if not self.agents:
+      raise RuntimeError("the episode is over: call reset()")
+    self._fill(actions)
+    step = self._env.step(self._action)
     observations = self._observations(step.observation)
     rewards = {a: float(r) for a, r in zip(self.possible_agents, step.reward)}
     reason = self._env.task.end_reason

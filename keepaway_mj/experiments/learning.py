@@ -28,7 +28,7 @@ from keepaway_mj.learning import defaults as learner_defaults
 from keepaway_mj.learning import tilings as tiling_presets
 from keepaway_mj.learning.q_learning import COUNTERS
 
-CHECKPOINT_VERSION = 1
+CHECKPOINT_VERSION = 2      # 2: the server game, with the headings and necks the coach carries over
 CURVE_FIELDS = ("episode", "sim_hours", "duration_s", "end_reason")
 CYCLES_PER_HOUR = round(3600 / params.TIMING.cycle_s)
 
@@ -110,6 +110,8 @@ def save_checkpoint(path, config, learner, env, runner, wall_s) -> None:
   arrays.update(version=np.array(CHECKPOINT_VERSION), config=np.array(json.dumps(
       dataclasses.asdict(config))), learner_kind=np.array(config.learner),
       task_random=np.array(json.dumps(env.task.random.bit_generator.state)),
+      # The coach carries the players' headings and necks over to the next episode.
+      headings=env.task._headings.copy(), necks=env.task._necks.copy(),
       episodes=np.array(runner.episode), cycles=np.array(runner.total_cycles),
       wall_s=np.array(wall_s))
   with atomic.replacing(path, "wb") as f:
@@ -126,8 +128,8 @@ def load_checkpoint(path) -> dict:
     raise ValueError(f"no checkpoint at {path}") from None
   except Exception as e:    # zipfile, zlib and numpy raise many kinds for a damaged file
     raise ValueError(f"checkpoint {path} is corrupt or truncated: {e}") from None
-  missing = {"version", "config", "weights", "learner_kind", "task_random", "episodes",
-             "cycles"} - set(saved)
+  missing = {"version", "config", "weights", "learner_kind", "task_random", "headings", "necks",
+             "episodes", "cycles"} - set(saved)
   if missing:
     raise ValueError(f"checkpoint {path} lacks {sorted(missing)}")
   if int(saved["version"]) != CHECKPOINT_VERSION:
@@ -203,6 +205,7 @@ def run(config: LearnConfig, out, resume: bool = False, progress=None, interrupt
   if resume:
     learner.load_state(saved)
     env.task.random.bit_generator.state = json.loads(str(saved["task_random"]))
+    env.task._headings[:], env.task._necks[:] = saved["headings"], saved["necks"]
     runner.episode, runner.total_cycles = int(saved["episodes"]), int(saved["cycles"])
     curve = Curve(read_curve(out / "curve.csv")[:runner.episode])
     if len(curve.rows) != runner.episode:

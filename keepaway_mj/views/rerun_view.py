@@ -1,6 +1,7 @@
 """Rerun recordings of play and of learning.
 
-`RerunView` records the field, the players by team with headings and skills, the ball,
+`RerunView` records the field, the players by team with headings, where they look
+(body + neck, and the view cone under limited vision) and skills, the ball,
 and every decision, on a `cycle` timeline and a `sim_time` timeline, for every N-th
 episode.  When the decision policy is a tile-coded learner it also logs the deciding
 forward's value of every action at each decision.  `LearningCurveView` logs each
@@ -85,7 +86,7 @@ class RerunView(Recorder):
     if not self._recorded(runner):
       return
     self._time(runner)
-    pos, _, heading = runner.env.physics.state()
+    pos, _, heading, neck = runner.env.physics.state()
     players = pos[1:]
     modes = runner.team.modes
     labels = [f"{n}: {SKILL_NAMES[m]}" for n, m in zip(self.names, modes)]
@@ -102,10 +103,15 @@ class RerunView(Recorder):
     self.rec.log("field/headings", rr.Arrows3D(origins=xyz, vectors=0.9 * facing,
                                                colors=[KEEPER_COLOUR] * k + [TAKER_COLOUR] * (
                                                    len(players) - k)))
+    # Where each player looks: the view cone and the see are centred on body + neck.
+    gaze = heading + neck
+    looking = np.stack([np.cos(gaze), np.sin(gaze), np.zeros_like(gaze)], axis=1)
+    self.rec.log("field/gaze", rr.Arrows3D(origins=xyz + [0.0, 0.0, 0.2], vectors=0.6 * looking,
+                                           colors=[CONE_COLOUR]))
     if self.vision == "limited":
       half = math.radians(params.VISION.cone_deg / 2)
       cones = []
-      for (x, y, _), h in zip(xyz, heading):
+      for (x, y, _), h in zip(xyz, gaze):
         edge = lambda a: [x + CONE_LENGTH * math.cos(h + a), y + CONE_LENGTH * math.sin(h + a), 1.0]
         cones.append([edge(half), [x, y, 1.0], edge(-half)])
       self.rec.log("field/view_cones", rr.LineStrips3D(cones, colors=[CONE_COLOUR], radii=0.02))

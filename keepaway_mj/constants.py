@@ -45,7 +45,6 @@ class Constants(NamedTuple):
   player_accel_max: float
   ball_speed_max: float
   player_speed_max: float
-  player_top_speed: float       # what a full dash settles at
   ball_rand: float
   player_rand: float
   collision_passes: int
@@ -105,7 +104,6 @@ def _values(region: float) -> Constants:
       player_accel_max=player.accel_max,
       ball_speed_max=ball.speed_max,
       player_speed_max=player.speed_max,
-      player_top_speed=params.PLAYER_TOP_SPEED,
       ball_rand=ball.rand,
       player_rand=player.rand,
       collision_passes=params.COLLISION.passes,

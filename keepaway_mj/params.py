@@ -108,7 +108,6 @@ TOUCH = PLAYER.radius + BALL.radius                       # 0.385 m: centres whe
 KICKABLE_RADIUS = TOUCH + KICK.kickable_margin            # 1.085 m, centre to centre
 KICK_ACCEL_FULL = KICK.power_max * KICK.power_rate        # 2.7 m/cycle at f = 1
 DASH_ACCEL_FULL = DASH.power_max * DASH.power_rate        # 0.6 m/cycle²
-PLAYER_TOP_SPEED = min(PLAYER.speed_max, DASH_ACCEL_FULL / (1.0 - PLAYER.decay))   # 1.0 m/cycle
 
 
 def damping(body: Body, timing: Timing = TIMING) -> float:

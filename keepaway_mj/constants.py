@@ -12,6 +12,7 @@ kernels called from kernels take the record.  Python reads a value as
 `bundle["name"][0]`.
 """
 
+import dataclasses
 import math
 from typing import NamedTuple
 
@@ -83,11 +84,18 @@ def make(region: float = params.COACH.region) -> np.ndarray:
 
 
 def _values(region: float) -> Constants:
-  ball, player = params.BALL, params.PLAYER
+  bodies = {f"{who}_{name}": getattr(body, name)
+            for who, body in (("ball", params.BALL), ("player", params.PLAYER))
+            for name in ("radius", "decay", "accel_max", "speed_max", "rand")}
+  # The framework's numbers keep their params names; only these two change unit or scale.
+  framework = {f.name: getattr(F, f.name) for f in dataclasses.fields(F)
+               if f.name in Constants._fields}
+  framework.update(getopen_half_span=F.getopen_span * region / 2,
+                   move_angle=math.radians(F.move_angle_deg))
   return Constants(
+      **framework,
+      **bodies,
       cycle_s=params.TIMING.cycle_s,
-      ball_radius=ball.radius,
-      player_radius=player.radius,
       kickable_radius=params.KICKABLE_RADIUS,
       touch=params.TOUCH,
       kickable_margin=params.KICK.kickable_margin,
@@ -98,36 +106,6 @@ def _values(region: float) -> Constants:
       turn_full=math.radians(params.TURN.moment_max_deg),
       turn_inertia=params.TURN.inertia_moment,
       neck_max=math.radians(params.TURN.neck_max_deg),
-      ball_decay=ball.decay,
-      player_decay=player.decay,
-      ball_accel_max=ball.accel_max,
-      player_accel_max=player.accel_max,
-      ball_speed_max=ball.speed_max,
-      player_speed_max=player.speed_max,
-      ball_rand=ball.rand,
-      player_rand=player.rand,
       collision_passes=params.COLLISION.passes,
       collision_bounce=params.COLLISION.bounce,
-      hold_distance=F.hold_distance,
-      taker_hold_distance=F.taker_hold_distance,
-      hold_turn_distance=F.hold_turn_distance,
-      shield_range=F.shield_range,
-      pass_arrival_speed=F.pass_arrival_speed,
-      pass_full_power_fraction=F.pass_full_power_fraction,
-      pass_power_margin=F.pass_power_margin,
-      pass_power_margin_pressed=F.pass_power_margin_pressed,
-      pass_pressed_range=F.pass_pressed_range,
-      getopen_grid=F.getopen_grid,
-      getopen_half_span=F.getopen_span * region / 2,
-      getopen_face_range=F.getopen_face_range,
-      pass_cone=F.pass_cone,
-      confidence_cycles=F.confidence_cycles,
-      lost_confidence=F.lost_confidence,
-      move_angle=math.radians(F.move_angle_deg),
-      intercept_horizon=F.intercept_horizon,
-      intercept_line_factor=F.intercept_line_factor,
-      intercept_backward_range=F.intercept_backward_range,
-      hold_range_near=F.hold_range_near,
-      hold_range_far=F.hold_range_far,
-      mark_fraction=F.mark_fraction,
   )

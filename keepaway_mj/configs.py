@@ -11,6 +11,7 @@ import numbers
 
 from keepaway_mj import tasks
 from keepaway_mj.decisions.policies import POLICIES
+from keepaway_mj.skills import taker
 from keepaway_mj.tasks.vision import VISIONS
 
 
@@ -74,7 +75,13 @@ class TaskConfig(Config):
   keepers: int = option(tasks.DEFAULTS["keepers"], "keepers (the forwards)")
   takers: int = option(tasks.DEFAULTS["takers"], "takers (the defenders)")
   region: float = option(tasks.DEFAULTS["region"], "side of the square region, m")
+  takers_strategy: str = option(taker.DEFAULT, "how the takers play", choices=taker.TAKERS)
 
   def task(self) -> dict:
     """The overrides of `tasks.load` (the seed apart)."""
     return dict(keepers=self.keepers, takers=self.takers, region=self.region, vision=self.vision)
+
+  def team(self, policy):
+    """Both sides for this config: the keepers with `policy`, the takers with their strategy."""
+    from keepaway_mj.decisions.policy_space import Team
+    return Team(self.keepers, self.takers, self.region, policy, self.takers_strategy)

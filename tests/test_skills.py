@@ -15,7 +15,7 @@ from keepaway_mj import constants, params, tasks
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.experiments.runner import Recorder, Runner
-from keepaway_mj.skills import FACE_BALL, HOLD
+from keepaway_mj.skills import FACE_BALL, GOTOBALL, HOLD, taker
 from keepaway_mj.skills.getopen import congestion, get_open, get_open_command, pass_blocked
 from keepaway_mj.skills.gotoball import ball_after, go_to_ball, intercept, reach_radius
 from keepaway_mj.skills.holdball import hold_ball
@@ -23,7 +23,7 @@ from keepaway_mj.skills.kicking import kick_to_spot
 from keepaway_mj.skills.look import neck_toward
 from keepaway_mj.skills.movement import move_to
 from keepaway_mj.skills.passball import pass_ball, pass_speed
-from keepaway_mj.skills.taker import taker_command
+from keepaway_mj.skills.taker import framework_2005
 
 C = constants.make(20.0)[0]
 KICKABLE = params.KICKABLE_RADIUS
@@ -267,13 +267,35 @@ def taker_situation():
   return env
 
 
-def takers_rows(env):
+def takers_rows(env, strategy=framework_2005):
   pos, vel, head = true_state(env)
   necks = env.physics.necks()
   rows, skills = np.zeros((2, 4)), []
   for j in range(2):
-    skills.append(taker_command(4 + j, pos, vel, 1.0, head[3 + j], necks[3 + j], 3, C, rows[j]))
+    skills.append(strategy(4 + j, pos, vel, 1.0, head[3 + j], necks[3 + j], 3, C, rows[j]))
   return rows, skills
+
+
+def test_the_2001_takers_both_go_to_the_ball():
+  env = taker_situation()
+  rows, skills = takers_rows(env, taker.TAKERS["paper-2001"])
+  # The second taker does not wait for its teammate, where the 2005 rule only faces
+  # the ball: 2.4 m off with the ball behind it, it dashes backward to it.
+  assert skills == [HOLD, GOTOBALL]
+  assert rows[0, 0] == KICK and rows[1, 0] == DASH and rows[1, 1] < 0
+  before = np.hypot(*(env.physics.positions()[5] - env.physics.positions()[0]))
+  action = idle(env)
+  for k, key in enumerate(("command", "power", "direction", "neck")):
+    action[key][4] = rows[1, k]
+  env.step(action)
+  assert np.hypot(*(env.physics.positions()[5] - env.physics.positions()[0])) < before - 0.2
+
+
+def test_taker_strategies_are_registered_and_chosen_by_name():
+  assert list(taker.TAKERS) == ["paper-2001", "framework-2005"]
+  assert taker.DEFAULT == "framework-2005"
+  with pytest.raises(ValueError, match="unknown taker strategy 'zone'"):
+    Team(3, 2, 20.0, policies.Hold(3, 2), takers_strategy="zone")
 
 
 def test_the_nearest_taker_holds_the_ball_at_0_595_m_and_the_other_turns_to_it():

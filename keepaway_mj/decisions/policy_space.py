@@ -1,4 +1,4 @@
-"""The policy space of Figure 2, applied to every forward every cycle, and the takers' play.
+"""The policy space of Figure 2, applied to every forward every cycle, beside the takers' strategy.
 
 For a forward:
   a teammate has the ball or can reach it sooner  -> GetOpen
@@ -10,6 +10,7 @@ judges all of this from its own world model.  Every player sends one command row
 [command, power, direction, neck] a cycle, as the task takes it.
 """
 
+import functools
 import math
 from typing import NamedTuple
 
@@ -27,7 +28,8 @@ from keepaway_mj.skills.holdball import hold_ball
 from keepaway_mj.skills.look import align_neck, neck_toward, search_ball
 from keepaway_mj.skills.movement import NONE
 from keepaway_mj.skills.passball import pass_ball
-from keepaway_mj.skills.taker import nearest, taker_command
+from keepaway_mj.skills import taker
+from keepaway_mj.skills.taker import nearest
 
 
 @njit(cache=True)
@@ -99,32 +101,43 @@ def _opponent_within(pos, x, y, first, distance):
   return False
 
 
-@njit(cache=True)
-def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, passing_to, bundle,
-               belief_pos, belief_vel, confidence, kicked, modes, rows, states, teammates):
-  """Every player's beliefs, command and skill for one cycle, each from its own observation.
+@functools.cache
+def team_cycle(takers_command):
+  """The team's cycle kernel with the takers' strategy `takers_command` compiled in.
 
-  For each forward at a decision step it also fills its state variables and its
-  teammates from nearest to farthest.  Returns how many forwards must decide.  One
-  kernel for the whole team, since each numba call costs about a microsecond.
+  A numba function passed as an argument would cost about 4 µs a call; a closure
+  over it costs nothing, and numba caches one kernel per strategy.
   """
-  c = bundle[0]
-  worldmodel.update(visible, obs_pos, obs_vel, age, kicked, c, belief_pos, belief_vel, confidence)
-  deciding = 0
-  for i in range(heading.shape[0]):
-    me = i + 1
-    pos, vel = belief_pos[i], belief_vel[i]
-    rows[i, :] = 0.0
-    if i < keepers:
-      modes[i] = keeper_command(me, pos, vel, confidence[i, 0], heading[i], neck[i], keepers,
-                                passing_to, c, rows[i])
-      if modes[i] == DECIDE:
-        states[i], teammates[i] = state_variables(pos, me, keepers)
-        deciding += 1
-    else:
-      modes[i] = taker_command(me, pos, vel, confidence[i, 0], heading[i], neck[i], keepers, c,
-                               rows[i])
-  return deciding
+
+  @njit(cache=True)
+  def cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, passing_to, bundle,
+            belief_pos, belief_vel, confidence, kicked, modes, rows, states, teammates):
+    """Every player's beliefs, command and skill for one cycle, each from its own observation.
+
+    For each forward at a decision step it also fills its state variables and its
+    teammates from nearest to farthest.  Returns how many forwards must decide.  One
+    kernel for the whole team, since each numba call costs about a microsecond.
+    """
+    c = bundle[0]
+    worldmodel.update(visible, obs_pos, obs_vel, age, kicked, c, belief_pos, belief_vel,
+                      confidence)
+    deciding = 0
+    for i in range(heading.shape[0]):
+      me = i + 1
+      pos, vel = belief_pos[i], belief_vel[i]
+      rows[i, :] = 0.0
+      if i < keepers:
+        modes[i] = keeper_command(me, pos, vel, confidence[i, 0], heading[i], neck[i], keepers,
+                                  passing_to, c, rows[i])
+        if modes[i] == DECIDE:
+          states[i], teammates[i] = state_variables(pos, me, keepers)
+          deciding += 1
+      else:
+        modes[i] = takers_command(me, pos, vel, confidence[i, 0], heading[i], neck[i], keepers,
+                                  c, rows[i])
+    return deciding
+
+  return cycle
 
 
 @njit(cache=True)
@@ -173,16 +186,21 @@ class Decision(NamedTuple):
 
 
 class Team:
-  """All players: keepers in the Figure-2 policy space with a decision policy, and the takers.
+  """Both sides: the forwards (keepers) in the policy space of Figure 2 with a decision
+  policy, and the defenders (takers) played by a registered strategy.
 
   Args:
     keepers, takers, region: the task's sizes.
     policy: a `DecisionPolicy`, asked at every decision step (None: the caller decides,
       as the gymnasium adapter does).
+    takers_strategy: a name in `keepaway_mj.skills.taker.TAKERS`.
   """
 
-  def __init__(self, keepers: int, takers: int, region: float, policy):
+  def __init__(self, keepers: int, takers: int, region: float, policy,
+               takers_strategy: str = taker.DEFAULT):
     self.keepers, self.takers, self.policy = keepers, takers, policy
+    self.takers_strategy = takers_strategy
+    self._cycle = team_cycle(taker.TAKERS[takers_strategy])
     players = keepers + takers
     self.c = constants.make(region)
     self.world = worldmodel.WorldModel(players)
@@ -207,7 +225,7 @@ class Team:
     """
     world = self.world
     self._heading, self._neck = observation["self_heading"], observation["self_neck"]
-    deciding = team_cycle(
+    deciding = self._cycle(
         observation["visible"], observation["position"], observation["velocity"],
         observation["age"], self._heading, self._neck, self.keepers, self.passing_to, self.c,
         world.position, world.velocity, world.confidence, world.kicked, self.modes, self.rows,

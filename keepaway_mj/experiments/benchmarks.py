@@ -17,6 +17,7 @@ from keepaway_mj.decisions.policies import POLICIES
 from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.experiments.recorders import Durations, KwyLog
 from keepaway_mj.experiments.runner import Runner
+from keepaway_mj.skills import taker
 
 # Figure 8 gives no bins; ours are 1 s wide up to 30 s, the same for every panel.
 BINS_S = np.arange(0.0, 31.0, 1.0)
@@ -42,12 +43,14 @@ def summarize(ends) -> dict:
           "durations_s": [round(float(x), 1) for x in d]}
 
 
-def evaluate(policy: str, episodes: int, seed: int, progress=None, recorders=(), **task):
+def evaluate(policy: str, episodes: int, seed: int, progress=None, recorders=(),
+             takers_strategy: str = taker.DEFAULT, **task):
   """Plays `episodes` episodes of one benchmark policy; returns their `EpisodeEnd`s."""
   env = tasks.load(seed=seed, **task)
   t = env.task
   team = Team(t.keepers, t.takers, t.config["region"],
-              policies.make(policy, t.keepers, t.takers, seed=seeding.derive(seed, "policy")))
+              policies.make(policy, t.keepers, t.takers, seed=seeding.derive(seed, "policy")),
+              takers_strategy)
   durations = Durations()
   Runner(env, team, [durations, *recorders]).run(episodes, progress)
   return durations.ends
@@ -98,7 +101,8 @@ def run(config: BenchmarksConfig, progress=None) -> dict:
     if progress is not None:
       progress.set_description(name)
     log = KwyLog(out / f"{name}.kwy")
-    results[name] = summarize(evaluate(name, config.episodes, config.seed, progress, [log], **task))
+    results[name] = summarize(evaluate(name, config.episodes, config.seed, progress, [log],
+                                       config.takers_strategy, **task))
     log.close()
   atomic.write_json(out / "benchmarks.json", results)
   plot_histograms(results, out / "histograms.png")

@@ -19,7 +19,6 @@ import numpy as np
 
 from keepaway_mj import atomic, params, seeding, tasks
 from keepaway_mj.configs import Config, TaskConfig, option, seed_option
-from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.experiments.benchmarks import summarize
 from keepaway_mj.experiments.recorders import Durations
 from keepaway_mj.experiments.runner import Recorder, Runner
@@ -199,8 +198,7 @@ def run(config: LearnConfig, out, resume: bool = False, progress=None, interrupt
   config.check()
   env = tasks.load(seed=config.seed, **config.task())
   learner = make_learner(config)
-  runner = Runner(env, Team(config.keepers, config.takers, config.region, learner),
-                  list(recorders))
+  runner = Runner(env, config.team(learner), list(recorders))
   curve, wall_before = Curve(), 0.0
   if resume:
     learner.load_state(saved)
@@ -275,8 +273,7 @@ def evaluate(checkpoint_dir, episodes: int, seed: int, out=None, progress=None, 
   learner.action_counts[:] = 0
   env = tasks.load(seed=seed, **config.task())
   durations = Durations()
-  Runner(env, Team(config.keepers, config.takers, config.region, learner),
-         [durations, *recorders]).run(episodes, progress)
+  Runner(env, config.team(learner), [durations, *recorders]).run(episodes, progress)
   result = summarize(durations.ends)
   result.update(hold_fraction=float(learner.action_counts[0] / max(learner.action_counts.sum(), 1)),
                 checkpoint=str(checkpoint_dir), seed=seed, trained_hours=int(saved["cycles"]) /

@@ -37,7 +37,8 @@ def record(config: ReplayConfig):
   with recording(config.rerun, f"replay-{config.policy}-{config.seed}") as rec:
     view = RerunView(rec, settings["keepers"], settings["takers"], settings["region"],
                      settings["vision"])
-    benchmarks.evaluate(config.policy, config.episodes, config.seed, recorders=[view], **task)
+    benchmarks.evaluate(config.policy, config.episodes, config.seed, recorders=[view],
+                        takers_strategy=config.takers_strategy, **task)
   if config.spawn:
     open_viewer(config.rerun)
   return config.rerun

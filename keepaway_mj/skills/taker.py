@@ -1,21 +1,33 @@
-"""The takers, after the keepaway framework.
+"""The takers' strategies, registered in `TAKERS` by name.
 
-The taker nearest the ball goes to it and, with the ball kickable, holds it with
-holdBall(0.3) (the ball 0.595 m from the body).  The second, seeing its teammate on
-the ball, only turns its body to the ball; otherwise it goes to the ball too.  A third
-or later taker marks a keeper: it stands between the ball and the keeper it is
-nearest to.  A taker that has lost the ball searches for it.
+"framework-2005" (the default), after the keepaway framework: the taker nearest the
+ball goes to it and, with the ball kickable, holds it with holdBall(0.3) (the ball
+0.595 m from the body).  The second, seeing its teammate on the ball, only turns its
+body to the ball; otherwise it goes to the ball too.  A third or later taker marks a
+keeper: it stands between the ball and the keeper it is nearest to.
+
+"paper-2001", the 2001 paper's rule: every taker calls GoToBall and, on reaching the
+ball, holds it (with the same holdBall(0.3) as the framework's takers).
+
+In both, a taker that has lost the ball searches for it.  A strategy is a numba
+function with `framework_2005`'s signature; register a new one here and every
+`Team(..., takers_strategy=name)`, the CLI and the docs offer it.
 """
 
 import math
 
 from numba import njit
 
+from keepaway_mj.registry import Registry
 from keepaway_mj.skills import FACE_BALL, FIND_BALL, GOTOBALL, HOLD, MARK
 from keepaway_mj.skills.gotoball import go_to_ball
 from keepaway_mj.skills.holdball import hold_ball
 from keepaway_mj.skills.look import align_neck, neck_toward, search_ball
 from keepaway_mj.skills.movement import move_to, turn_toward
+
+
+TAKERS = Registry("taker strategy")
+DEFAULT = "framework-2005"
 
 
 @njit(cache=True)
@@ -42,7 +54,37 @@ def rank_to_ball(pos, me, first, last):
 
 
 @njit(cache=True)
-def taker_command(me, pos, vel, ball_conf, heading, neck, keepers, c, out):
+def _hold_or_go(me, pos, vel, heading, keepers, c, out):
+  """Holds a kickable ball away from the nearest keeper, or goes to the ball; the skill."""
+  mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
+  bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
+  if (bx - mx) ** 2 + (by - my) ** 2 <= c.kickable_radius ** 2:
+    opp = nearest(pos, mx, my, 1, keepers + 1, -1)
+    hold_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1],
+              c.taker_hold_distance, c, out)
+    return HOLD
+  go_to_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c, out)
+  return GOTOBALL
+
+
+@TAKERS.add("paper-2001", label="every taker goes to the ball (2001 paper)")
+@njit(cache=True)
+def paper_2001(me, pos, vel, ball_conf, heading, neck, keepers, c, out):
+  """Fills `out` with taker object `me`'s command from its beliefs; returns its skill."""
+  mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
+  speed = math.sqrt(mvx * mvx + mvy * mvy)
+  if ball_conf < c.lost_confidence:
+    search_ball(heading, speed, c, out)
+    align_neck(neck, c, out)
+    return FIND_BALL
+  skill = _hold_or_go(me, pos, vel, heading, keepers, c, out)
+  neck_toward(heading, neck, speed, math.atan2(pos[0, 1] - my, pos[0, 0] - mx), c, out)
+  return skill
+
+
+@TAKERS.add("framework-2005", label="nearest holds, second faces the ball, others mark (2005)")
+@njit(cache=True)
+def framework_2005(me, pos, vel, ball_conf, heading, neck, keepers, c, out):
   """Fills `out` with taker object `me`'s command from its beliefs; returns its skill."""
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
   speed = math.sqrt(mvx * mvx + mvy * mvy)
@@ -55,14 +97,7 @@ def taker_command(me, pos, vel, ball_conf, heading, neck, keepers, c, out):
   rank = rank_to_ball(pos, me, takers_from, pos.shape[0])
   ball_angle = math.atan2(by - my, bx - mx)
   if rank == 0:
-    if (bx - mx) ** 2 + (by - my) ** 2 <= c.kickable_radius ** 2:
-      opp = nearest(pos, mx, my, 1, takers_from, -1)
-      hold_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1],
-                c.taker_hold_distance, c, out)
-      skill = HOLD
-    else:
-      go_to_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c, out)
-      skill = GOTOBALL
+    skill = _hold_or_go(me, pos, vel, heading, keepers, c, out)
   elif rank == 1:
     first = nearest(pos, bx, by, takers_from, pos.shape[0], me)
     if (pos[first, 0] - bx) ** 2 + (pos[first, 1] - by) ** 2 <= c.kickable_radius ** 2:

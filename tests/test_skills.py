@@ -294,6 +294,13 @@ def test_the_2001_takers_both_go_to_the_ball():
 def test_taker_strategies_are_registered_and_chosen_by_name():
   assert list(taker.TAKERS) == ["paper-2001", "framework-2005"]
   assert taker.DEFAULT == "framework-2005"
+  # `play` dispatches each number to the strategy registered in that place.
+  env = taker_situation()
+  for name in taker.TAKERS:
+    code = taker.number(name)
+    direct = takers_rows(env, taker.TAKERS[name])
+    played = takers_rows(env, lambda *a, code=code: taker.play(code, *a))
+    assert direct[1] == played[1] and np.array_equal(direct[0], played[0])
   with pytest.raises(ValueError, match="unknown taker strategy 'zone'"):
     Team(3, 2, 20.0, policies.Hold(3, 2), takers_strategy="zone")
 

@@ -10,7 +10,6 @@ judges all of this from its own world model.  Every player sends one command row
 [command, power, direction, neck] a cycle, as the task takes it.
 """
 
-import functools
 import math
 from typing import NamedTuple
 
@@ -101,43 +100,33 @@ def _opponent_within(pos, x, y, first, distance):
   return False
 
 
-@functools.cache
-def team_cycle(takers_command):
-  """The team's cycle kernel with the takers' strategy `takers_command` compiled in.
+@njit(cache=True)
+def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, takers_strategy, passing_to,
+               bundle, belief_pos, belief_vel, confidence, kicked, modes, rows, states, teammates):
+  """Every player's beliefs, command and skill for one cycle, each from its own observation.
 
-  A numba function passed as an argument would cost about 4 µs a call; a closure
-  over it costs nothing, and numba caches one kernel per strategy.
+  The takers play strategy number `takers_strategy` of `taker.TAKERS`.  For each
+  forward at a decision step it also fills its state variables and its teammates from
+  nearest to farthest.  Returns how many forwards must decide.  One kernel for the
+  whole team, since each numba call costs about a microsecond.
   """
-
-  @njit(cache=True)
-  def cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, passing_to, bundle,
-            belief_pos, belief_vel, confidence, kicked, modes, rows, states, teammates):
-    """Every player's beliefs, command and skill for one cycle, each from its own observation.
-
-    For each forward at a decision step it also fills its state variables and its
-    teammates from nearest to farthest.  Returns how many forwards must decide.  One
-    kernel for the whole team, since each numba call costs about a microsecond.
-    """
-    c = bundle[0]
-    worldmodel.update(visible, obs_pos, obs_vel, age, kicked, c, belief_pos, belief_vel,
-                      confidence)
-    deciding = 0
-    for i in range(heading.shape[0]):
-      me = i + 1
-      pos, vel = belief_pos[i], belief_vel[i]
-      rows[i, :] = 0.0
-      if i < keepers:
-        modes[i] = keeper_command(me, pos, vel, confidence[i, 0], heading[i], neck[i], keepers,
-                                  passing_to, c, rows[i])
-        if modes[i] == DECIDE:
-          states[i], teammates[i] = state_variables(pos, me, keepers)
-          deciding += 1
-      else:
-        modes[i] = takers_command(me, pos, vel, confidence[i, 0], heading[i], neck[i], keepers,
-                                  c, rows[i])
-    return deciding
-
-  return cycle
+  c = bundle[0]
+  worldmodel.update(visible, obs_pos, obs_vel, age, kicked, c, belief_pos, belief_vel, confidence)
+  deciding = 0
+  for i in range(heading.shape[0]):
+    me = i + 1
+    pos, vel = belief_pos[i], belief_vel[i]
+    rows[i, :] = 0.0
+    if i < keepers:
+      modes[i] = keeper_command(me, pos, vel, confidence[i, 0], heading[i], neck[i], keepers,
+                                passing_to, c, rows[i])
+      if modes[i] == DECIDE:
+        states[i], teammates[i] = state_variables(pos, me, keepers)
+        deciding += 1
+    else:
+      modes[i] = taker.play(takers_strategy, me, pos, vel, confidence[i, 0], heading[i], neck[i],
+                            keepers, c, rows[i])
+  return deciding
 
 
 @njit(cache=True)
@@ -200,7 +189,7 @@ class Team:
                takers_strategy: str = taker.DEFAULT):
     self.keepers, self.takers, self.policy = keepers, takers, policy
     self.takers_strategy = takers_strategy
-    self._cycle = team_cycle(taker.TAKERS[takers_strategy])
+    self._takers = taker.number(takers_strategy)
     players = keepers + takers
     self.c = constants.make(region)
     self.world = worldmodel.WorldModel(players)
@@ -225,9 +214,10 @@ class Team:
     """
     world = self.world
     self._heading, self._neck = observation["self_heading"], observation["self_neck"]
-    deciding = self._cycle(
+    deciding = team_cycle(
         observation["visible"], observation["position"], observation["velocity"],
-        observation["age"], self._heading, self._neck, self.keepers, self.passing_to, self.c,
+        observation["age"], self._heading, self._neck, self.keepers, self._takers,
+        self.passing_to, self.c,
         world.position, world.velocity, world.confidence, world.kicked, self.modes, self.rows,
         self.states, self.teammates)
     if not deciding:

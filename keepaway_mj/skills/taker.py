@@ -10,8 +10,9 @@ keeper: it stands between the ball and the keeper it is nearest to.
 ball, holds it (with the same holdBall(0.3) as the framework's takers).
 
 In both, a taker that has lost the ball searches for it.  A strategy is a numba
-function with `framework_2005`'s signature; register a new one here and every
-`Team(..., takers_strategy=name)`, the CLI and the docs offer it.
+function with `framework_2005`'s signature.  To add one, register it in `TAKERS` and
+give it its branch in `play`, both here; `Team(..., takers_strategy=name)` and the
+command line's `--takers-strategy` then offer it.
 """
 
 import math
@@ -115,3 +116,21 @@ def framework_2005(me, pos, vel, ball_conf, heading, neck, keepers, c, out):
     skill = MARK
   neck_toward(heading, neck, speed, ball_angle, c, out)
   return skill
+
+
+def number(name: str) -> int:
+  """The number `play` knows strategy `name` by: its place in `TAKERS`."""
+  TAKERS.entry(name)      # a ValueError naming the known strategies
+  return list(TAKERS).index(name)
+
+
+@njit(cache=True)
+def play(strategy, me, pos, vel, ball_conf, heading, neck, keepers, c, out):
+  """Taker `me`'s command by strategy number `strategy`.
+
+  A branch per strategy, not a function argument: numba would spend about 4 µs a
+  call resolving one, and caches no closure over one across processes.
+  """
+  if strategy == 0:
+    return paper_2001(me, pos, vel, ball_conf, heading, neck, keepers, c, out)
+  return framework_2005(me, pos, vel, ball_conf, heading, neck, keepers, c, out)

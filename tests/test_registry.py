@@ -36,3 +36,24 @@ def test_derived_seeds_are_stable_and_distinct():
   assert len(seeds) == 12
   with pytest.raises(ValueError, match="seed"):
     seeding.derive(-1, "learner")
+
+
+def test_a_policy_added_in_one_place_is_offered_and_evaluated_everywhere(monkeypatch, tmp_path):
+  # docs/ARCHITECTURE.md: adding a decision policy is one registration in policies.py.
+  from keepaway_mj import cli
+  from keepaway_mj.decisions import policies
+  from keepaway_mj.experiments import benchmarks
+
+  monkeypatch.setattr(POLICIES, "_entries", dict(POLICIES._entries))   # undone after the test
+
+  @POLICIES.add("pass-first", label="Always pass to the nearest")
+  class PassFirst(policies.Hold):
+    def decide(self, state, forward, cycle):
+      return 1
+
+  demo = cli.parser()._subparsers._group_actions[0].choices["demo"]
+  assert "pass-first" in next(a for a in demo._actions if a.dest == "policy").choices
+  results = benchmarks.run(benchmarks.BenchmarksConfig(episodes=3, out=str(tmp_path)))
+  assert list(results) == ["hold", "random", "hand", "hand-2005", "pass-first"]
+  # Passing at once is not holding: it plays another game than Always Hold.
+  assert results["pass-first"]["durations_s"] != results["hold"]["durations_s"]

@@ -9,6 +9,7 @@
   keepaway-mj benchmarks --episodes 500 --out results/benchmarks
   keepaway-mj policy-eval --decision-steps 1100000 --out results/policy_eval
   keepaway-mj replay --policy hand --episodes 3 --rerun replay.rrd
+  MUJOCO_GL=egl keepaway-mj replay --episodes 1 --video replay.gif
 
 `python train.py ...` is the same command line from a clone.  A subcommand's flags are
 its config's fields (`keepaway_mj.configs.option`), so each default is the config's;
@@ -144,6 +145,8 @@ def run_policy_eval(config: pe.EvalConfig) -> None:
 def run_replay(config: replay.ReplayConfig) -> None:
   path = replay.record(config)
   print(f"wrote {path}; open it with: rerun {path}")
+  if config.video is not None:
+    print(f"wrote {config.video}")
 
 
 def config_class(experiment) -> type:

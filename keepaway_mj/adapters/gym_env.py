@@ -6,15 +6,22 @@ any forward or the episode's end.  The runner's episode loop does the playing: t
 adapter only answers its decision requests.
 
 Observation: the deciding forward's 4K + 2T − 3 state variables (distances in metres,
-then angles in degrees), clipped to [0, 2·region] for distances and [0, 180] for angles.
+then angles in degrees), clipped to [0, 2·region] for distances and [0, 180] for angles;
+`observation_names` names them in order ("dist(K1,C)", "dist(K1,K2)", ...).  At the
+episode's end it is the last deciding forward's, from its view of the final state.
 Action: Discrete(K): 0 = HoldBall, k = PassBall to the k-th nearest teammate.
 Reward: the simulated seconds until the next decision or the end, so an episode's
 rewards add up to its duration after the first decision.
 Ending: terminated when the ball is taken or out, truncated at the time limit.
-Info: `forward`, `cycles` (since the episode began) and `end_reason`.
+Info: `forward` (int: the deciding forward, at the end the last one that decided),
+`cycles` (int, since the episode began) and `end_reason` (str: "" during play, then
+"taken", "out" or "time").  Each key keeps its type, as vector envs need.
+Rendering: render_mode="rgb_array" gives the field through the overhead camera
+(needs MUJOCO_GL=egl or osmesa; see `keepaway_mj.views.frames`).
 """
 
 import math
+import numbers
 
 import gymnasium
 import numpy as np
@@ -23,26 +30,38 @@ from keepaway_mj import params, tasks
 from keepaway_mj.decisions import state_variables
 from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.experiments.runner import Runner
+from keepaway_mj.views import frames
+
+# Episodes in a row that may end before their first decision (the ball out untouched)
+# before reset gives up: with noise a few may, but a hundred means no forward can ever
+# reach the ball, say under a time limit of a cycle or two.
+MAX_EMPTY_EPISODES = 100
 
 
 class KeepawayEnv(gymnasium.Env):
   """Keepaway at the paper's decision level."""
 
-  metadata = {"render_modes": []}
+  metadata = {"render_modes": ["rgb_array"], "render_fps": frames.FPS}
 
   def __init__(self, keepers: int = 3, takers: int = 2, region: float = params.COACH.region,
                vision: str = "full", noise: bool = True, time_limit: float = math.inf,
                render_mode=None):
-    if render_mode is not None:
-      raise ValueError(f"KeepawayEnv does not render; got render_mode={render_mode!r} "
-                       "(record a replay with `python train.py replay` instead)")
+    if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+      raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, "
+                       f"got {render_mode!r} (for a recording of many episodes see `python "
+                       "train.py replay`)")
+    self.render_mode = render_mode
+    self._env = tasks.load(keepers=keepers, takers=takers, region=region, vision=vision,
+                           noise=noise, time_limit=time_limit, seed=None)
+    config = self._env.task.config            # checked, and in Python types
+    keepers, takers, region = config["keepers"], config["takers"], config["region"]
     self._config = dict(keepers=keepers, takers=takers, region=region, vision=vision,
-                        noise=noise, time_limit=time_limit)
-    self._env = tasks.load(**self._config, seed=None)
+                        noise=config["noise"], time_limit=float(time_limit))
     self.keepers = keepers
-    self.team = Team(keepers, takers, float(region), policy=None)
+    self.team = Team(keepers, takers, region, policy=None)
     self.runner = Runner(self._env, self.team)
-    n = state_variables.count(keepers, takers)
+    self.observation_names = tuple(state_variables.names(keepers, takers))
+    n = len(self.observation_names)
     layout = state_variables.Layout(keepers, takers)
     high = np.full(n, 2.0 * region)
     high[layout.mate_angle] = 180.0
@@ -50,26 +69,44 @@ class KeepawayEnv(gymnasium.Env):
     self.observation_space = gymnasium.spaces.Box(0.0, high, (n,), np.float64)
     self.action_space = gymnasium.spaces.Discrete(keepers)
     self._game = None
+    self._camera = frames.FieldCamera()
 
   def _observe(self, state) -> np.ndarray:
     return np.clip(state, 0.0, self._high)
 
+  def _final_observation(self) -> np.ndarray:
+    """The last deciding forward's state variables, from its beliefs after the final cycle."""
+    team = self.team
+    team.plan(self.runner.step.observation)       # the team's view of the end: beliefs only
+    state, _ = state_variables.state_variables(team.world.position[self._forward],
+                                               self._forward + 1, self.keepers)
+    return self._observe(state)
+
   def reset(self, *, seed=None, options=None):
-    super().reset(seed=seed)
     if seed is not None:
+      if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, numbers.Integral):
+        raise ValueError(f"seed must be a non-negative integer or None, got {seed!r}")
       # A fresh task, not just a fresh random stream: the coach carries the players'
       # headings over from the last episode, so only a new task repeats an episode.
       self._env = tasks.load(**self._config, seed=seed)
       self.runner = Runner(self._env, self.team)
-    while True:
+      seed = int(seed)
+    super().reset(seed=seed)
+    for _ in range(MAX_EMPTY_EPISODES):
       self._game = self.runner.play()
       try:
         forward, state, cycle = next(self._game)
         break
       except StopIteration:
         continue      # the ball went out before any forward touched it: a new episode
-    self._cycle, self._obs = cycle, self._observe(state)
-    return self._obs, {"forward": forward, "cycles": cycle, "end_reason": None}
+    else:
+      self._game = None
+      raise ValueError(
+          f"{MAX_EMPTY_EPISODES} episodes in a row ended before any forward's first decision "
+          f"(time_limit={self._config['time_limit']:g} s, region={self._config['region']:g} m): "
+          "no forward can reach the ball; give the episodes more time")
+    self._forward, self._cycle, self._obs = forward, cycle, self._observe(state)
+    return self._obs, {"forward": forward, "cycles": cycle, "end_reason": ""}
 
   def step(self, action):
     if self._game is None:
@@ -88,9 +125,22 @@ class KeepawayEnv(gymnasium.Env):
     except StopIteration as stop:
       end = stop.value
       self._game = None
-      reward = (self._env.task.cycle - self._cycle) * params.TIMING.cycle_s
-      info = {"forward": None, "cycles": self._env.task.cycle, "end_reason": end.reason}
-      return self._obs, reward, end.reason != "time", end.reason == "time", info
+      cycle = self._env.task.cycle
+      reward = (cycle - self._cycle) * params.TIMING.cycle_s
+      info = {"forward": self._forward, "cycles": cycle, "end_reason": end.reason}
+      return (self._final_observation(), reward, end.reason != "time", end.reason == "time",
+              info)
     reward = (cycle - self._cycle) * params.TIMING.cycle_s
-    self._cycle, self._obs = cycle, self._observe(state)
-    return self._obs, reward, False, False, {"forward": forward, "cycles": cycle, "end_reason": None}
+    self._forward, self._cycle, self._obs = forward, cycle, self._observe(state)
+    return self._obs, reward, False, False, {"forward": forward, "cycles": cycle, "end_reason": ""}
+
+  def render(self):
+    """The field now, as an (H, W, 3) uint8 frame, for render_mode="rgb_array"."""
+    if self.render_mode is None:
+      gymnasium.logger.warn("render() without a render_mode: make the env with "
+                            "render_mode=\"rgb_array\"")
+      return None
+    return self._camera(self._env.physics)
+
+  def close(self):
+    self._camera.close()

@@ -10,6 +10,8 @@ flattened: perceived positions and velocities of every object, visibility, age
 (capped at NEVER_SEEN), then its own position, velocity, heading and neck angle.
 Rewards are the task's (−1 keepers, +1 takers when the ball is taken or out).
 Everyone terminates on taken or out and truncates at the time limit.
+render_mode="rgb_array" renders the field through the overhead camera (needs
+MUJOCO_GL=egl or osmesa; see `keepaway_mj.views.frames`).
 """
 
 import functools
@@ -23,6 +25,7 @@ from pettingzoo import ParallelEnv
 
 from keepaway_mj import params, tasks
 from keepaway_mj.tasks.keepaway import ACTION_FIELDS
+from keepaway_mj.views import frames
 
 NEVER_SEEN = 1e6        # the age reported for an object not yet seen (the task says inf)
 OBSERVATION_KEYS = ("position", "velocity", "visible", "age", "self_position", "self_velocity",
@@ -32,11 +35,16 @@ OBSERVATION_KEYS = ("position", "velocity", "visible", "age", "self_position", "
 class KeepawayParallelEnv(ParallelEnv):
   """Every player of the keepaway task as a PettingZoo agent."""
 
-  metadata = {"name": "keepaway_mj_v0", "render_modes": []}
-  render_mode = None
+  metadata = {"name": "keepaway_mj_v0", "render_modes": ["rgb_array"], "render_fps": frames.FPS}
 
   def __init__(self, keepers: int = 3, takers: int = 2, region: float = params.COACH.region,
-               vision: str = "full", noise: bool = True, time_limit: float = math.inf):
+               vision: str = "full", noise: bool = True, time_limit: float = math.inf,
+               render_mode=None):
+    if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+      raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, "
+                       f"got {render_mode!r}")
+    self.render_mode = render_mode
+    self._camera = frames.FieldCamera()
     self._config = dict(keepers=keepers, takers=takers, region=region, vision=vision,
                         noise=noise, time_limit=time_limit)
     self._env = tasks.load(**self._config, seed=None)
@@ -74,6 +82,16 @@ class KeepawayParallelEnv(ParallelEnv):
     self.agents = list(self.possible_agents)
     step = self._env.reset()
     return self._observations(step.observation), {a: {} for a in self.agents}
+
+  def render(self):
+    """The field now, as an (H, W, 3) uint8 frame, for render_mode="rgb_array"."""
+    if self.render_mode is None:
+      gymnasium.logger.warn('render() without a render_mode: pass render_mode="rgb_array"')
+      return None
+    return self._camera(self._env.physics)
+
+  def close(self):
+    self._camera.close()
 
   def _fill(self, actions) -> None:
     """Copies each agent's dict into the task's action arrays; raises ValueError naming it."""

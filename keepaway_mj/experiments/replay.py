@@ -1,5 +1,6 @@
-"""Episodes of a benchmark policy recorded for the rerun viewer."""
+"""Episodes of a benchmark policy recorded for the rerun viewer, and as a video if asked."""
 
+import contextlib
 import dataclasses
 import subprocess
 import sys
@@ -18,6 +19,9 @@ class ReplayConfig(TaskConfig):
   episodes: int = option(3, "episodes to record", positive=True)
   rerun: str = option("replay.rrd", "the .rrd file to write")
   spawn: bool = option(False, "also open the rerun viewer")
+  video: str | None = option(None, "also write the episodes as a video, a frame a cycle from "
+                             "the overhead camera: .gif, or .mp4 with the video extra; needs "
+                             "MUJOCO_GL=egl or osmesa", metavar="OUT.gif")
 
 
 def open_viewer(path) -> None:
@@ -29,15 +33,24 @@ def open_viewer(path) -> None:
 
 
 def record(config: ReplayConfig):
-  """Plays the episodes into the .rrd file `config.rerun`; returns its path."""
+  """Plays the episodes into the .rrd file `config.rerun` (and `config.video`); returns its path."""
+  from keepaway_mj.views import frames
   from keepaway_mj.views.rerun_view import RerunView, recording
   config.check()
+  if config.video is not None:
+    frames.check_video_path(config.video)
+    frames.check_renderer()           # before any play, not after it
   task = config.task()
   settings = tasks.load(seed=config.seed, **task).task.config
-  with recording(config.rerun, f"replay-{config.policy}-{config.seed}") as rec:
-    view = RerunView(rec, settings["keepers"], settings["takers"], settings["region"],
-                     settings["vision"])
-    benchmarks.evaluate(config.policy, config.episodes, config.seed, recorders=[view], **task)
+  with contextlib.ExitStack() as stack:
+    rec = stack.enter_context(recording(config.rerun, f"replay-{config.policy}-{config.seed}"))
+    views = [RerunView(rec, settings["keepers"], settings["takers"], settings["region"],
+                       settings["vision"])]
+    if config.video is not None:
+      video = frames.VideoRecorder(stack.enter_context(frames.video_file(config.video)))
+      stack.callback(video.close)
+      views.append(video)
+    benchmarks.evaluate(config.policy, config.episodes, config.seed, recorders=views, **task)
   if config.spawn:
     open_viewer(config.rerun)
   return config.rerun

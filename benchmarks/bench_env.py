@@ -15,6 +15,7 @@ import numpy as np
 
 import keepaway_mj  # noqa: F401  (headless MUJOCO_GL)
 from keepaway_mj import params, tasks
+from keepaway_mj.configs import flag_type
 from keepaway_mj.tasks.vision import VISIONS
 
 
@@ -66,8 +67,8 @@ def bare_runner():
 
 def main():
   p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-  p.add_argument("--cycles", type=int, default=20000)
-  p.add_argument("--repeats", type=int, default=3)
+  p.add_argument("--cycles", type=flag_type(int), default=20000)
+  p.add_argument("--repeats", type=flag_type(int), default=3)
   args = p.parse_args()
   cases = [("bare mj_step (one Euler step a cycle)", bare_runner())]
   for vision in VISIONS:

@@ -13,6 +13,7 @@ import tempfile
 import time
 
 from keepaway_mj import cli
+from keepaway_mj.configs import flag_type
 from keepaway_mj.experiments import learning
 
 
@@ -20,11 +21,16 @@ def parse(argv=None) -> tuple[learning.LearnConfig, int]:
   """The run's config and the number of timed repeats, from the command line."""
   p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
   cli.add_options(p, learning.LearnConfig)
-  p.add_argument("--repeats", type=int, default=2, help="timed runs; the best counts")
+  p.add_argument("--repeats", type=flag_type(int), default=2, help="timed runs; the best counts")
   p.set_defaults(hours=1.0)       # long enough to time, short enough to repeat
   args = vars(p.parse_args(argv))
   repeats = args.pop("repeats")
-  return learning.LearnConfig(**args), repeats
+  config = learning.LearnConfig(**args)
+  try:
+    config.check()
+  except ValueError as e:
+    p.error(str(e))
+  return config, repeats
 
 
 def main(argv=None):

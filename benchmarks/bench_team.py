@@ -13,6 +13,7 @@ import time
 
 import keepaway_mj  # noqa: F401  (headless MUJOCO_GL)
 from keepaway_mj import params, seeding, tasks
+from keepaway_mj.configs import flag_type
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.experiments.runner import Runner
@@ -64,8 +65,8 @@ def main():
   p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
   p.add_argument("--policy", default="hand", choices=policies.POLICIES)
   p.add_argument("--vision", default="full", choices=VISIONS)
-  p.add_argument("--cycles", type=int, default=30000)
-  p.add_argument("--repeats", type=int, default=3)
+  p.add_argument("--cycles", type=flag_type(int), default=30000)
+  p.add_argument("--repeats", type=flag_type(int), default=3)
   args = p.parse_args()
   env = tasks.load(vision=args.vision, seed=0)
   team = Team(env.task.keepers, env.task.takers, env.task.config["region"],

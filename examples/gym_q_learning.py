@@ -14,15 +14,16 @@ import numpy as np
 
 import keepaway_mj  # noqa: F401  (registers keepaway_mj/Keepaway-v0)
 from keepaway_mj import seeding
+from keepaway_mj.configs import flag_type
 from keepaway_mj.learning import tilings
 from keepaway_mj.learning.q_learning import QLearner
 
 
 def main():
   p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-  p.add_argument("--hours", type=float, default=4.0, help="simulated hours to train")
-  p.add_argument("--seed", type=int, default=0)
-  p.add_argument("--alpha", type=float, default=0.25)
+  p.add_argument("--hours", type=flag_type(float), default=4.0, help="simulated hours to train")
+  p.add_argument("--seed", type=flag_type(int, positive=False), default=0)
+  p.add_argument("--alpha", type=flag_type(float), default=0.25, help="step size")
   args = p.parse_args()
   env = gymnasium.make("keepaway_mj/Keepaway-v0")
   learner = QLearner(3, tilings.preset("2001"), alpha=args.alpha,

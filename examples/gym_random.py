@@ -9,12 +9,13 @@ import gymnasium
 import numpy as np
 
 import keepaway_mj  # noqa: F401  (registers keepaway_mj/Keepaway-v0)
+from keepaway_mj.configs import flag_type
 
 
 def main():
   p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-  p.add_argument("--hours", type=float, default=2.0, help="simulated hours to play")
-  p.add_argument("--seed", type=int, default=0)
+  p.add_argument("--hours", type=flag_type(float), default=2.0, help="simulated hours to play")
+  p.add_argument("--seed", type=flag_type(int, positive=False), default=0)
   args = p.parse_args()
   env = gymnasium.make("keepaway_mj/Keepaway-v0")
   env.action_space.seed(args.seed)

@@ -5,6 +5,7 @@ and a help string (as in cleanrl's `dqn.py`); `keepaway_mj.cli` makes the comman
 from those fields, so a default is written once, beside its field.
 """
 
+import argparse
 import dataclasses
 import math
 import numbers
@@ -78,3 +79,24 @@ class TaskConfig(Config):
   def task(self) -> dict:
     """The overrides of `tasks.load` (the seed apart)."""
     return dict(keepers=self.keepers, takers=self.takers, region=self.region, vision=self.vision)
+
+
+def flag_type(kind: type, positive: bool = True):
+  """An argparse `type` for a script's flag: a finite `kind` (int or float) > 0, or >= 0.
+
+  The scripts in examples/ and benchmarks/ use it, as the experiments' configs use
+  `option(positive=...)`, so nonsense such as `--hours -1` stops at parsing.
+  """
+  bound = "positive" if positive else "non-negative"
+  what = "integer" if kind is int else "number"
+
+  def parse(text: str):
+    try:
+      value = kind(text)
+    except ValueError:
+      raise argparse.ArgumentTypeError(f"must be a {bound} {what}, got {text!r}") from None
+    if not _within(value, kind is int, positive):
+      raise argparse.ArgumentTypeError(f"must be a {bound} {what}, got {text!r}")
+    return value
+
+  return parse

@@ -1,19 +1,24 @@
 """The gymnasium adapter."""
 
+import signal
+
 import gymnasium
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
 import keepaway_mj  # noqa: F401
-from keepaway_mj.adapters.gym_env import KeepawayEnv
-from keepaway_mj.decisions.state_variables import state_variables
+from keepaway_mj.adapters.gym_env import MAX_EMPTY_EPISODES, KeepawayEnv
+from keepaway_mj.decisions.state_variables import names, state_variables
 
 
-def test_check_env_passes():
-  check_env(gymnasium.make("keepaway_mj/Keepaway-v0").unwrapped)
-  check_env(gymnasium.make("keepaway_mj/Keepaway-v0", vision="limited", keepers=4, takers=3,
-                           region=25.0).unwrapped)
+@pytest.mark.parametrize("size", [dict(), dict(keepers=2, takers=1, region=8.0),
+                                  dict(vision="limited", keepers=4, takers=3, region=25.0),
+                                  dict(keepers=5, takers=4, region=30.0, vision="quantised"),
+                                  dict(keepers=11, takers=11, region=8.0)])
+def test_check_env_passes(size):
+  # The render check needs OpenGL: tests/test_interfaces.py runs it where EGL works.
+  check_env(gymnasium.make("keepaway_mj/Keepaway-v0", **size).unwrapped, skip_render_check=True)
 
 
 def test_make_with_and_without_the_import():
@@ -81,7 +86,10 @@ def test_reseeding_repeats_an_episode_although_headings_carry_over():
 
 
 @pytest.mark.parametrize("action,word", [(3, r"\[0, 2\]"), (-1, r"\[0, 2\]"), (1.0, "integer"),
-                                         ("1", "integer"), (True, "integer")])
+                                         ("1", "integer"), (True, "integer"),
+                                         (np.True_, "integer"), (1 + 0j, "integer"),
+                                         (np.complex128(1), "integer"), (np.array(1.0), "integer"),
+                                         (np.array([1]), "integer"), (None, "integer")])
 def test_bad_actions_are_clear_errors(action, word):
   env = KeepawayEnv()
   env.reset(seed=0)
@@ -91,5 +99,109 @@ def test_bad_actions_are_clear_errors(action, word):
 
 
 def test_render_is_refused_clearly():
-  with pytest.raises(ValueError, match="render"):
+  with pytest.raises(ValueError, match="render_mode"):
     KeepawayEnv(render_mode="human")
+
+
+def test_rgb_array_without_a_renderer_is_a_clear_error():
+  # The tests run with MUJOCO_GL=disable: making the env (as SB3's make_vec_env does)
+  # must work, and only render() may fail, saying what to set.
+  env = gymnasium.make("keepaway_mj/Keepaway-v0", render_mode="rgb_array")
+  assert env.render_mode == "rgb_array"
+  env.reset(seed=0)
+  with pytest.raises(RuntimeError, match="MUJOCO_GL=egl.*MUJOCO_GL=osmesa"):
+    env.render()
+  env.step(0)                                 # still usable
+  assert KeepawayEnv().render() is None       # no render_mode: gymnasium's warning, no frame
+
+
+@pytest.mark.parametrize("mode", ["sync", "async"])
+def test_vector_envs_run_through_episode_ends(mode):
+  envs = gymnasium.make_vec("keepaway_mj/Keepaway-v0", num_envs=2, vectorization_mode=mode,
+                            time_limit=3.0)
+  envs.action_space.seed(0)
+  obs, info = envs.reset(seed=0)
+  ends, reasons = 0, set()
+  try:
+    while ends < 6:
+      obs, reward, terminated, truncated, info = envs.step(envs.action_space.sample())
+      assert envs.observation_space.contains(obs)
+      assert info["forward"].dtype.kind == "i" and info["cycles"].dtype.kind == "i"
+      assert all(isinstance(r, str) for r in info["end_reason"])
+      done = terminated | truncated
+      ends += int(done.sum())
+      reasons |= set(info["end_reason"][done])
+      assert set(info["end_reason"][~done]) <= {""}
+  finally:
+    envs.close()
+  assert reasons <= {"taken", "out", "time"} and reasons
+
+
+def test_every_info_key_keeps_its_type():
+  env = KeepawayEnv(time_limit=2.0)
+  types = None
+  for seed in range(4):
+    _, info = env.reset(seed=seed)
+    while True:
+      seen = {k: type(v) for k, v in info.items()}
+      assert seen == (types or seen)
+      types = seen
+      *_, terminated, truncated, info = env.step(0)
+      if terminated or truncated:
+        assert {k: type(v) for k, v in info.items()} == types
+        break
+  assert types == {"forward": int, "cycles": int, "end_reason": str}
+
+
+def test_reset_gives_up_when_no_episode_reaches_a_decision():
+  # A 1-cycle time limit ends every episode before any forward reaches the ball: reset
+  # used to loop forever.  The alarm turns a hang into a failure.
+  def hung(*_):
+    raise TimeoutError("reset() hung")
+  previous = signal.signal(signal.SIGALRM, hung)
+  signal.alarm(60)
+  try:
+    with pytest.raises(ValueError, match=f"{MAX_EMPTY_EPISODES} episodes.*time_limit=0.1"):
+      KeepawayEnv(time_limit=0.1).reset(seed=0)
+  finally:
+    signal.alarm(0)
+    signal.signal(signal.SIGALRM, previous)
+
+
+@pytest.mark.parametrize("size", [dict(), dict(keepers=2, takers=1, region=8.0)])
+def test_the_final_observation_is_a_fresh_view_of_the_end(size):
+  env = KeepawayEnv(**size)                   # full vision: beliefs are the true state
+  keepers = env.keepers
+  for seed in range(3):
+    obs, info = env.reset(seed=seed)
+    while True:
+      previous = obs
+      obs, _, terminated, truncated, info = env.step(0)
+      if terminated or truncated:
+        break
+    assert obs is not previous and not np.shares_memory(obs, previous)
+    assert env.observation_space.contains(obs)
+    truth, _ = state_variables(env.runner.env.physics.positions(), info["forward"] + 1, keepers)
+    np.testing.assert_allclose(obs, np.clip(truth, 0, env.observation_space.high), atol=1e-12)
+
+
+def test_observation_names_are_the_state_variables_in_order():
+  env = gymnasium.make("keepaway_mj/Keepaway-v0", keepers=4, takers=3, region=25.0)
+  names_ = env.unwrapped.observation_names
+  assert names_ == tuple(names(4, 3)) and len(names_) == env.observation_space.shape[0] == 19
+  assert names_[:2] == ("dist(K1,C)", "dist(K1,K2)") and names_[-1] == "min_ang(K4,K1,T)"
+  obs, info = env.reset(seed=1)
+  k1 = env.unwrapped.runner.env.physics.positions()[info["forward"] + 1]
+  assert obs[names_.index("dist(K1,C)")] == pytest.approx(np.hypot(*k1))
+  assert env.get_wrapper_attr("observation_names") == names_
+
+
+def test_numpy_numbers_work_wherever_python_ones_do():
+  a = play(KeepawayEnv(keepers=np.int64(3), takers=np.int32(2), region=np.float32(20.0),
+                       time_limit=np.float64(30.0)), np.int64(5))
+  b = play(KeepawayEnv(time_limit=30.0), 5)
+  np.testing.assert_array_equal(a[3], b[3])
+  with pytest.raises(ValueError, match="seed"):
+    KeepawayEnv().reset(seed=np.float64(1.0))
+  with pytest.raises(ValueError, match="vision"):
+    KeepawayEnv(vision=["full"])

@@ -2,6 +2,10 @@
 
 import collections
 import math
+import os
+import pathlib
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -189,3 +193,19 @@ def test_a_bad_action_on_the_resetting_step_is_rejected():
   with pytest.raises(ValueError, match="missing"):
     env.step(with_("power", None))
   assert env.step(idle(env)).first()
+
+
+@pytest.mark.parametrize("script,flags,word", [
+    ("examples/gym_random.py", ["--hours", "-1"], "--hours"),
+    ("examples/gym_q_learning.py", ["--alpha", "nan"], "--alpha"),
+    ("examples/gym_q_learning.py", ["--seed", "-2"], "--seed"),
+    ("benchmarks/bench_env.py", ["--repeats", "0"], "--repeats"),
+    ("benchmarks/bench_team.py", ["--cycles", "-5"], "--cycles"),
+    ("benchmarks/bench_learning.py", ["--repeats", "0"], "--repeats"),
+    ("benchmarks/bench_learning.py", ["--hours", "-1"], "hours"),
+])
+def test_scripts_refuse_nonsense_flags(script, flags, word):
+  root = pathlib.Path(__file__).resolve().parent.parent
+  run = subprocess.run([sys.executable, str(root / script), *flags], capture_output=True,
+                       text=True, timeout=300, env={**os.environ, "PYTHONPATH": str(root)})
+  assert run.returncode == 2 and word in run.stderr and "Traceback" not in run.stderr, run.stderr

@@ -88,7 +88,13 @@ def test_the_same_seed_repeats_an_episode_after_others_were_played():
     (nothing(power=1.5), "power"),
     (nothing(direction=float("nan")), "direction"),
     (nothing(neck=np.zeros(2)), "neck"),
+    (nothing(power=0.5 + 0j), "power"),
+    (nothing(direction="0.5"), "direction"),
+    (nothing(neck=True), "neck"),
+    (nothing(command=np.complex128(1)), "command"),
+    (nothing(command="1"), "command"),
     (np.zeros(4), "dict"),
+    (None, "dict"),
 ])
 def test_a_bad_action_names_the_agent_and_changes_nothing(bad, word):
   env = KeepawayParallelEnv()
@@ -112,3 +118,17 @@ def test_missing_agents_and_no_actions_are_errors():
     env.step({**{a: nothing() for a in AGENTS}, "referee": nothing()})
   with pytest.raises(ValueError):
     env.step(None)
+
+
+def test_render_mode_and_numpy_sizes():
+  env = KeepawayParallelEnv(keepers=np.int64(3), takers=np.int32(2), region=np.float64(20.0),
+                            render_mode="rgb_array")
+  assert env.render_mode == "rgb_array" and "rgb_array" in env.metadata["render_modes"]
+  obs, _ = env.reset(seed=np.int64(0))
+  np.testing.assert_array_equal(obs["keeper_0"], KeepawayParallelEnv().reset(seed=0)[0]["keeper_0"])
+  with pytest.raises(RuntimeError, match="MUJOCO_GL=egl"):    # the tests have no OpenGL
+    env.render()
+  with pytest.raises(ValueError, match="render_mode"):
+    KeepawayParallelEnv(render_mode="human")
+  with pytest.raises(ValueError, match="keepers"):
+    KeepawayParallelEnv(keepers=200)

@@ -52,8 +52,14 @@ class FieldCamera:
     self._model = model
 
   def __call__(self, physics) -> np.ndarray:
+    import mujoco
     if physics.model.ptr is not self._model:
       self._start(physics.model.ptr)
+    # The body poses are the step's start (mj_step computes them before it moves
+    # anything) and the collisions move qpos after it: pose the bodies at qpos now.
+    # This writes only derived poses, which the next step recomputes.
+    mujoco.mj_kinematics(self._model, physics.data.ptr)
+    mujoco.mj_camlight(self._model, physics.data.ptr)
     self._renderer.update_scene(physics.data.ptr, camera=self.camera)
     return self._renderer.render()
 

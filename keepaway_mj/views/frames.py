@@ -24,6 +24,7 @@ CAMERAS = ("overhead", "stand")
 WIDTH, HEIGHT = 480, 480
 FPS = round(1 / params.TIMING.cycle_s)        # a frame a cycle plays in real time
 VIDEO_SUFFIXES = (".gif", ".mp4")
+BALL_MARK = 0.25          # m: the radius of the sphere drawn at the ball
 
 
 class FieldCamera:
@@ -42,6 +43,10 @@ class FieldCamera:
   def _start(self, model) -> None:
     import mujoco
     self.close()
+    # Without multisampling (read when the context is made) and shadows a frame costs
+    # about a sixth (23 against 146 ms of CPU with Mesa's software EGL); a top view
+    # loses little.
+    samples, model.vis.quality.offsamples = model.vis.quality.offsamples, 0
     try:
       self._renderer = mujoco.Renderer(model, self.height, self.width)
     except Exception as e:      # each backend fails its own way: AttributeError, FatalError, ...
@@ -49,6 +54,8 @@ class FieldCamera:
           f"no OpenGL renderer could start (MUJOCO_GL={os.environ.get('MUJOCO_GL', '')!r}): "
           "set MUJOCO_GL=egl (GPU or Mesa EGL) or MUJOCO_GL=osmesa (software) before importing "
           f"keepaway_mj; the renderer said: {type(e).__name__}: {e}") from None
+    finally:
+      model.vis.quality.offsamples = samples
     self._model = model
 
   def __call__(self, physics) -> np.ndarray:
@@ -61,6 +68,15 @@ class FieldCamera:
     mujoco.mj_kinematics(self._model, physics.data.ptr)
     mujoco.mj_camlight(self._model, physics.data.ptr)
     self._renderer.update_scene(physics.data.ptr, camera=self.camera)
+    scene = self._renderer.scene
+    scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = False
+    if scene.ngeom < scene.maxgeom:
+      # The ball (17 cm) is two pixels wide from above: mark it, for display only.
+      x, y = physics.positions()[0]
+      mujoco.mjv_initGeom(scene.geoms[scene.ngeom], mujoco.mjtGeom.mjGEOM_SPHERE,
+                          np.array([BALL_MARK, 0.0, 0.0]), np.array([x, y, BALL_MARK]),
+                          np.eye(3).ravel(), np.array([1.0, 1.0, 1.0, 1.0], np.float32))
+      scene.ngeom += 1
     return self._renderer.render()
 
   def close(self) -> None:

@@ -77,7 +77,8 @@ class KeepawayEnv(gymnasium.Env):
   def _final_observation(self) -> np.ndarray:
     """The last deciding forward's state variables, from its beliefs after the final cycle."""
     team = self.team
-    team.plan(self.runner.step.observation)       # the team's view of the end: beliefs only
+    # Updates the beliefs with the final observation; the commands it plans are never sent.
+    team.plan(self.runner.step.observation)
     state, _ = state_variables.state_variables(team.world.position[self._forward],
                                                self._forward + 1, self.keepers)
     return self._observe(state)

@@ -1,1 +1,1 @@
-"""Views and adapters over the runner: rerun recordings of play."""
+"""Views over the runner: rerun recordings of play, and frames and videos from MuJoCo's renderer."""

@@ -5,6 +5,7 @@ and a help string (as in cleanrl's `dqn.py`); `keepaway_mj.cli` makes the comman
 from those fields, so a default is written once, beside its field.
 """
 
+import argparse
 import dataclasses
 import math
 import numbers
@@ -85,3 +86,24 @@ class TaskConfig(Config):
     """Both sides for this config: the keepers with `policy`, the takers with their strategy."""
     from keepaway_mj.decisions.policy_space import Team
     return Team(self.keepers, self.takers, self.region, policy, self.takers_strategy)
+
+
+def flag_type(kind: type, positive: bool = True):
+  """An argparse `type` for a script's flag: a finite `kind` (int or float) > 0, or >= 0.
+
+  The scripts in examples/ and benchmarks/ use it, as the experiments' configs use
+  `option(positive=...)`, so nonsense such as `--hours -1` stops at parsing.
+  """
+  bound = "positive" if positive else "non-negative"
+  what = "integer" if kind is int else "number"
+
+  def parse(text: str):
+    try:
+      value = kind(text)
+    except ValueError:
+      raise argparse.ArgumentTypeError(f"must be a {bound} {what}, got {text!r}") from None
+    if not _within(value, kind is int, positive):
+      raise argparse.ArgumentTypeError(f"must be a {bound} {what}, got {text!r}")
+    return value
+
+  return parse

@@ -53,12 +53,14 @@ class Constants(NamedTuple):
   hold_distance: float
   taker_hold_distance: float
   hold_turn_distance: float
+  freeze_speed: float
   shield_range: float
   pass_arrival_speed: float
   pass_full_power_fraction: float
   pass_power_margin: float
   pass_power_margin_pressed: float
   pass_pressed_range: float
+  front_distance: float
   getopen_grid: int
   getopen_half_span: float      # m either side of the centre
   getopen_face_range: float
@@ -111,12 +113,14 @@ def _values(region: float) -> Constants:
       hold_distance=F.hold_distance,
       taker_hold_distance=F.taker_hold_distance,
       hold_turn_distance=F.hold_turn_distance,
+      freeze_speed=F.freeze_speed,
       shield_range=F.shield_range,
       pass_arrival_speed=F.pass_arrival_speed,
       pass_full_power_fraction=F.pass_full_power_fraction,
       pass_power_margin=F.pass_power_margin,
       pass_power_margin_pressed=F.pass_power_margin_pressed,
       pass_pressed_range=F.pass_pressed_range,
+      front_distance=F.front_distance,
       getopen_grid=F.getopen_grid,
       getopen_half_span=F.getopen_span * region / 2,
       getopen_face_range=F.getopen_face_range,

@@ -126,12 +126,14 @@ class Framework:
   hold_distance: float = 0.875          # m from the predicted body position to the held ball (0.7 + radii)
   taker_hold_distance: float = 0.595    # holdBall(0.3): the taker keeps the ball closer
   hold_turn_distance: float = 0.3       # ball this close to the spot: turn instead of kicking
+  freeze_speed: float = 0.1             # m/cycle: a ball one kick cannot place is stopped only if faster
   shield_range: float = 5.0             # shield when the nearest opponent is this close, m
   pass_arrival_speed: float = 1.2       # m/cycle at the receiver
   pass_full_power_fraction: float = 0.85   # kick at full power if the ball still leaves this fast
   pass_power_margin: float = 1.05       # one kick may ask this much of the power available ...
   pass_power_margin_pressed: float = 1.3   # ... or this much with an opponent close
   pass_pressed_range: float = 2.0       # m: an opponent this close counts as pressing
+  front_distance: float = 0.497         # m: kickBallCloseToBody(0)'s spot ahead of the body (0.16 + radii)
   getopen_grid: int = 5                 # candidates per side
   getopen_span: float = 0.7             # of the region, centred
   getopen_face_range: float = 1.5       # m: this close to the point, turn to face the ball

@@ -98,8 +98,6 @@ def test_a_pass_leaves_at_pass_speed_and_arrives_at_1_2_m_per_cycle(distance):
   assert 1.2 - 0.06 * speed[arrived] / 0.94 <= speed[arrived] <= 1.2 + 1e-9
 
 
-@pytest.mark.xfail(strict=True, reason="passball.py: a resting ball whose front spot is out of one "
-                   "kick's reach gets freeze_ball, a zero-power kick, every cycle: the pass stalls")
 def test_a_pass_from_a_weak_spot_first_brings_the_ball_in_front_then_arrives():
   # The ball 1 m behind the body: a kick there has f ≈ 0.53, too weak for a 15 m pass
   # (it would need more than 105% of full power), so the first kick only repositions it.

@@ -14,7 +14,7 @@ import math
 
 from numba import njit
 
-from keepaway_mj.skills.kicking import freeze_ball, kick_to_spot
+from keepaway_mj.skills.kicking import kick_close_to_body
 from keepaway_mj.skills.movement import turn_toward
 
 
@@ -44,5 +44,4 @@ def hold_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_v
   if (nx - x) ** 2 + (ny - y) ** 2 <= c.hold_turn_distance ** 2:
     turn_toward(heading, facing, math.sqrt(me_vx ** 2 + me_vy ** 2), c, out)
     return
-  if kick_to_spot(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c, out) > 1.0:
-    freeze_ball(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)
+  kick_close_to_body(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c, out)

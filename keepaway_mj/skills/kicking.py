@@ -51,3 +51,16 @@ def kick_to_spot(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c,
 def freeze_ball(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, c, out):
   """Fills `out` with the kick that stops the ball (freezeBall)."""
   kick_to_velocity(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, 0.0, 0.0, c, out)
+
+
+@njit(cache=True)
+def kick_close_to_body(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c, out):
+  """Fills `out` with kickBallCloseToBody's command to put the ball on (x, y) next cycle.
+
+  If one kick cannot, a moving ball is stopped first; a slow one gets the full-power
+  kick toward the spot, which falls short and is finished next cycle (stopping a
+  resting ball would be a zero kick, and the ball would never move).
+  """
+  if kick_to_spot(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c, out) > 1.0 and (
+      ball_vx * ball_vx + ball_vy * ball_vy > c.freeze_speed ** 2):
+    freeze_ball(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)

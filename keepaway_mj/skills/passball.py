@@ -3,17 +3,18 @@
 A ball with stored speed v0 covers (v0 − v_a)/(1 − decay) m before it slows to v_a,
 so a pass over D metres starts at v0 = v_a + D·(1 − decay).  After the framework's
 `kickTo`: if that exceeds the ball's top speed, kick at full power when the ball
-still leaves faster than 0.85 × 2.7 m/cycle, else stop it first; if one kick would
-need more than 105% of the power available where the ball lies (130% with an
-opponent within 2 m), first kick the ball to the spot in front of the body.  Later
-kicks continue the pass while the ball stays kickable; they are not new decisions.
+still leaves faster than 0.85 × 2.7 m/cycle, else stop it where a kick is strong
+(f > 0.85) and otherwise bring it in front of the body; if one kick would need more
+than 105% of the power available where the ball lies (130% with an opponent within
+2 m), first kick the ball to the spot 0.497 m in front of the body.  Later kicks
+continue the pass while the ball stays kickable; they are not new decisions.
 """
 
 import math
 
 from numba import njit
 
-from keepaway_mj.skills.kicking import freeze_ball, kick_gain, kick_to_spot, kick_to_velocity
+from keepaway_mj.skills.kicking import freeze_ball, kick_close_to_body, kick_gain, kick_to_velocity
 
 
 @njit(cache=True)
@@ -39,17 +40,24 @@ def pass_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_v
     reach = gain * gain - across * across
     fastest = along + math.sqrt(reach) if reach > 0.0 else 0.0
     if fastest < c.pass_full_power_fraction * c.ball_speed_max:
-      freeze_ball(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)
+      if gain > c.pass_full_power_fraction * c.ball_speed_max:
+        freeze_ball(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)
+      else:
+        _to_front(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)
       return False
     speed = c.ball_speed_max
   need = kick_to_velocity(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, ux * speed,
                           uy * speed, c, out)
   margin = c.pass_power_margin_pressed if pressed else c.pass_power_margin
   if need > margin:
-    # Too weak from here: bring the ball in front of the body first.
-    x = me_x + me_vx + c.hold_distance * math.cos(heading)
-    y = me_y + me_vy + c.hold_distance * math.sin(heading)
-    if kick_to_spot(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c, out) > 1.0:
-      freeze_ball(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)
+    _to_front(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)
     return False
   return True
+
+
+@njit(cache=True)
+def _to_front(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c, out):
+  """Too weak from here: kickBallCloseToBody(0), the ball to the spot just ahead of the body."""
+  x = me_x + me_vx + c.front_distance * math.cos(heading)
+  y = me_y + me_vy + c.front_distance * math.sin(heading)
+  kick_close_to_body(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c, out)

@@ -76,14 +76,7 @@ def test_with_full_vision_a_forwards_variables_are_the_coachs():
     np.testing.assert_allclose(mine, truth, atol=1e-12)
 
 
-@pytest.mark.parametrize("task", [
-    "keepaway_3v2_quantised",
-    pytest.param("keepaway_3v2_limited", marks=pytest.mark.xfail(strict=True, reason=(
-        "a holding forward's neck stays on the ball and HoldBall does not turn it with no "
-        "opponent believed near, so in the 90° cone it never sees the takers: their "
-        "never-seen beliefs, (0, 0) with confidence 0, enter its state variables (median "
-        "error 6.4 m, seed 2)"))),
-])
+@pytest.mark.parametrize("task", ["keepaway_3v2_quantised", "keepaway_3v2_limited"])
 def test_with_imperfect_vision_they_are_only_estimates(task):
   env = tasks.load(task, seed=2)
   check = CoachCheck()

@@ -24,14 +24,14 @@ from keepaway_mj.skills import worldmodel
 from keepaway_mj.skills.getopen import get_open_command
 from keepaway_mj.skills.gotoball import go_to_ball, intercept
 from keepaway_mj.skills.holdball import hold_ball
-from keepaway_mj.skills.look import align_neck, neck_toward, search_ball
+from keepaway_mj.skills.look import align_neck, neck_toward, scan_neck, search_ball
 from keepaway_mj.skills.movement import NONE
 from keepaway_mj.skills.passball import pass_ball
 from keepaway_mj.skills.taker import nearest, taker_command
 
 
 @njit(cache=True)
-def keeper_command(me, pos, vel, ball_conf, heading, neck, keepers, passing_to, c, out):
+def keeper_command(me, pos, vel, conf, heading, neck, keepers, passing_to, c, out):
   """Fills `out` with keeper object `me`'s command from its beliefs; returns its skill.
 
   `passing_to` holds the target object of a pass under way, or −1; it is cleared
@@ -41,7 +41,7 @@ def keeper_command(me, pos, vel, ball_conf, heading, neck, keepers, passing_to, 
   i = me - 1
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
   speed = math.sqrt(mvx * mvx + mvy * mvy)
-  if ball_conf < c.lost_confidence:
+  if conf[0] < c.lost_confidence:
     passing_to[i] = -1
     search_ball(heading, speed, c, out)
     align_neck(neck, c, out)
@@ -56,7 +56,7 @@ def keeper_command(me, pos, vel, ball_conf, heading, neck, keepers, passing_to, 
       pressed = _opponent_within(pos, mx, my, keepers + 1, c.pass_pressed_range)
       pass_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[to, 0], pos[to, 1], pressed, c,
                 out)
-      neck_toward(heading, neck, speed, ball_angle, c, out)
+      scan_neck(me, pos, conf, heading, neck, speed, c, out)
       return PASS
     passing_to[i] = -1
   my_t, _, _ = intercept(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c)
@@ -78,7 +78,7 @@ def keeper_command(me, pos, vel, ball_conf, heading, neck, keepers, passing_to, 
         lead_t, lead_x, lead_y = t, x, y
   if my_d <= r2 and not mate_has:
     out[0], out[1], out[2] = NONE, 0.0, 0.0
-    neck_toward(heading, neck, speed, ball_angle, c, out)
+    scan_neck(me, pos, conf, heading, neck, speed, c, out)
     return DECIDE
   if mate_has or sooner:
     # The expected pass origin: the ball, or where the fastest teammate will take it.
@@ -116,7 +116,7 @@ def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, passing_t
     pos, vel = belief_pos[i], belief_vel[i]
     rows[i, :] = 0.0
     if i < keepers:
-      modes[i] = keeper_command(me, pos, vel, confidence[i, 0], heading[i], neck[i], keepers,
+      modes[i] = keeper_command(me, pos, vel, confidence[i], heading[i], neck[i], keepers,
                                 passing_to, c, rows[i])
       if modes[i] == DECIDE:
         states[i], teammates[i] = state_variables(pos, me, keepers)
@@ -128,7 +128,7 @@ def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, passing_t
 
 
 @njit(cache=True)
-def possession_command(me, action, teammates, pos, vel, heading, neck, keepers, passing_to,
+def possession_command(me, action, teammates, pos, vel, conf, heading, neck, keepers, passing_to,
                        bundle, out):
   """Carries out a decision: Hold (0) or Pass(k) to teammates[k − 1]; returns the skill."""
   c = bundle[0]
@@ -149,7 +149,7 @@ def possession_command(me, action, teammates, pos, vel, heading, neck, keepers, 
     pass_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[to, 0], pos[to, 1], pressed, c,
               out)
     skill = PASS
-  neck_toward(heading, neck, speed, math.atan2(by - my, bx - mx), c, out)
+  scan_neck(me, pos, conf, heading, neck, speed, c, out)
   return skill
 
 
@@ -229,8 +229,9 @@ class Team:
                        f"(pass to the k-th nearest teammate), got {action!r}")
     world = self.world
     self.modes[i] = possession_command(i + 1, int(action), self.teammates[i], world.position[i],
-                                       world.velocity[i], self._heading[i], self._neck[i],
-                                       self.keepers, self.passing_to, self.c, self.rows[i])
+                                       world.velocity[i], world.confidence[i], self._heading[i],
+                                       self._neck[i], self.keepers, self.passing_to, self.c,
+                                       self.rows[i])
 
   def send(self) -> dict:
     """This cycle's action for `env.step`, once every decision is carried out."""

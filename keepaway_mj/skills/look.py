@@ -1,8 +1,11 @@
 """Where an agent looks: the neck command that points body + neck at a direction.
 
-After the framework: a player going for the ball or holding it looks at the ball, a
-keeper getting open looks at the region's centre, and a player that has lost the
-ball aligns its neck with its body while the body turns to search.
+After the framework: a player going for the ball looks at the ball, a keeper getting
+open looks at the region's centre, and a player that has lost the ball aligns its
+neck with its body while the body turns to search.  A keeper with the ball in reach
+sees it anyway (everything within 3 m is sensed), so its neck scans the players
+instead, looking at the one seen longest ago; a 90° cone would otherwise never
+show it the takers behind its back.
 """
 
 import math
@@ -20,6 +23,24 @@ def neck_toward(heading, neck, speed, angle, c, out):
     heading = heading + turn_effect(out[2], speed, c)
   want = max(-c.neck_max, min(c.neck_max, wrap_angle(angle - heading)))
   out[3] = max(-1.0, min(1.0, (want - neck) / c.turn_full))
+
+
+@njit(cache=True)
+def scan_neck(me, pos, conf, heading, neck, speed, c, out):
+  """Sets out[3] to look at the player (not `me`) seen longest ago, or, if one was never seen
+  (or forgotten), to swing the neck to its other limit, sweeping body ± (90° + half the cone)."""
+  oldest, least = -1, math.inf
+  for j in range(1, pos.shape[0]):
+    if j != me and conf[j] < least:
+      oldest, least = j, conf[j]
+  if oldest < 0:
+    return
+  if least > 0.0:
+    neck_toward(heading, neck, speed, math.atan2(pos[oldest, 1] - pos[me, 1],
+                                                 pos[oldest, 0] - pos[me, 0]), c, out)
+  else:
+    want = -c.neck_max if neck >= 0.0 else c.neck_max
+    out[3] = max(-1.0, min(1.0, (want - neck) / c.turn_full))
 
 
 @njit(cache=True)

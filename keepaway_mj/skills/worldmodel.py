@@ -3,7 +3,8 @@
 After the framework's world model: an object seen this cycle is believed where it
 was seen; one not seen is dead-reckoned from the belief of the cycle before (its
 stored velocity moves it, then decays), and the ball also gets the agent's own kick
-of last cycle, which the agent knows.  The agent's own state comes from sense_body
+of last cycle, which the agent knows, and bounces off the agent by the server's
+collision rule if it ends overlapping it.  The agent's own state comes from sense_body
 every cycle.  Confidence is 1 − age/100 (age in cycles since last seen).  With full
 vision everything is seen every cycle, so the beliefs are the exact state.
 """
@@ -29,7 +30,7 @@ def update(visible, obs_pos, obs_vel, age, kicked, c, pos, vel, conf):
   """
   agents, objects = age.shape
   for i in range(agents):
-    for j in range(objects):
+    for j in range(1, objects):
       if visible[i, j]:
         for k in range(2):
           pos[i, j, k], vel[i, j, k] = obs_pos[i, j, k], obs_vel[i, j, k]
@@ -37,16 +38,55 @@ def update(visible, obs_pos, obs_vel, age, kicked, c, pos, vel, conf):
         for k in range(2):
           pos[i, j, k], vel[i, j, k] = 0.0, 0.0
       else:
-        decay = c.player_decay
-        if j == 0:
-          decay = c.ball_decay
-          vx, vy = server.clip_norm(vel[i, 0, 0] + kicked[i, 0], vel[i, 0, 1] + kicked[i, 1],
-                                    c.ball_speed_max)
-          vel[i, 0, 0], vel[i, 0, 1] = vx, vy
         for k in range(2):
           pos[i, j, k] += vel[i, j, k]
-          vel[i, j, k] *= decay
+          vel[i, j, k] *= c.player_decay
+    # The ball last: its collision test needs the agent's own position of this cycle.
+    if math.isinf(age[i, 0]):
+      pos[i, 0, :], vel[i, 0, :] = 0.0, 0.0
+    else:
+      _ball(visible[i, 0], obs_pos[i, 0], obs_vel[i, 0], kicked[i], i + 1, c, pos[i], vel[i])
+    for j in range(objects):
       conf[i, j] = max(0.0, 1.0 - age[i, j] / c.confidence_cycles)
+
+
+@njit(cache=True)
+def _ball(seen, seen_pos, seen_vel, kicked, me, c, pos, vel):
+  """One agent's ball belief: the see, or else its prediction by the server's motion (its own
+  kick, move, decay) and collision with the agent.
+
+  (The framework averages a seen velocity with the prediction when they agree; on
+  our quantised see that measured worse, 7.0 s against 8.1 s for hand-coded.)
+  """
+  if seen:
+    pos[0, 0], pos[0, 1] = seen_pos[0], seen_pos[1]
+    vel[0, 0], vel[0, 1] = seen_vel[0], seen_vel[1]
+    return
+  vx, vy = server.clip_norm(vel[0, 0] + kicked[0], vel[0, 1] + kicked[1], c.ball_speed_max)
+  pos[0, 0] += vx
+  pos[0, 1] += vy
+  vel[0, 0], vel[0, 1] = vx * c.ball_decay, vy * c.ball_decay
+  _own_collision(pos, vel, me, c)
+
+
+@njit(cache=True)
+def _own_collision(pos, vel, me, c):
+  """The server's collision rule on a dead-reckoned ball that ends overlapping the agent.
+
+  The agent's own position is exact (sense_body), so, as the framework's sense_body
+  collision test does, it can tell that the ball hit it: the ball is put touching
+  it along the line of centres and its velocity multiplied by −0.1.  A pass that
+  reaches the receiver between two sees stops there instead of flying on through it.
+  (Other players' positions are only beliefs; the same rule applied to them
+  measured worse.)
+  """
+  dx, dy = pos[0, 0] - pos[me, 0], pos[0, 1] - pos[me, 1]
+  d = math.sqrt(dx * dx + dy * dy)
+  if d >= c.touch or d == 0.0:
+    return
+  pos[0, 0], pos[0, 1] = pos[me, 0] + dx * c.touch / d, pos[me, 1] + dy * c.touch / d
+  vel[0, 0] *= c.collision_bounce
+  vel[0, 1] *= c.collision_bounce
 
 
 @njit(cache=True)

@@ -1,0 +1,75 @@
+"""The world model between sees: beliefs predicted by the server's own rules (noise off).
+
+The agent starts from exact beliefs, the real task runs one cycle, and the agent gets
+no see of the ball: its prediction must then equal the server's state.
+"""
+
+import numpy as np
+import pytest
+
+from conftest import KICK, command, idle, place
+from keepaway_mj import constants, tasks
+from keepaway_mj.skills import worldmodel
+
+C = constants.make(40.0)[0]
+FAR = [[-19.0, 19.0], [-14.0, 19.0], [14.0, 19.0], [19.0, 19.0]]
+
+
+def field(ball, ball_v):
+  env = tasks.load(noise=False, seed=0, region=40.0)
+  env.reset()
+  positions = np.vstack([ball, [0.0, 0.0], FAR])
+  velocities = np.zeros_like(positions)
+  velocities[0] = ball_v
+  place(env, positions, velocities, np.zeros(5), np.zeros(5))
+  return env
+
+
+def exact_beliefs(env):
+  players = env.task.players
+  pos = np.repeat(env.physics.positions()[None], players, 0)
+  vel = np.repeat(env.physics.velocities()[None], players, 0)
+  return pos, vel, np.ones(pos.shape[:2])
+
+
+def update_without_ball(env, pos, vel, conf, kicked):
+  """One cycle of beliefs in which nobody sees the ball; every agent senses only itself."""
+  players = env.task.players
+  truth_pos, truth_vel = env.physics.positions(), env.physics.velocities()
+  visible = np.zeros((players, players + 1), bool)
+  visible[np.arange(players), np.arange(players) + 1] = True
+  obs_pos = np.repeat(truth_pos[None], players, 0)
+  obs_vel = np.repeat(truth_vel[None], players, 0)
+  age = np.where(visible, 0.0, 1.0)
+  worldmodel.update(visible, obs_pos, obs_vel, age, kicked, C, pos, vel, conf)
+
+
+@pytest.mark.parametrize("ball,ball_v", [((1.2, 0.0), (-1.5, 0.0)),      # a pass into the body
+                                         ((0.9, 0.9), (-0.8, -1.0)),
+                                         ((-2.0, 0.3), (1.9, -0.1))])
+def test_a_ball_that_hits_the_agent_between_sees_is_believed_bounced(ball, ball_v):
+  env = field(ball, ball_v)
+  pos, vel, conf = exact_beliefs(env)
+  env.step(idle(env))
+  truth_pos, truth_vel = env.physics.positions(), env.physics.velocities()
+  # The server split the ball off the player and bounced it (velocity × −0.1).
+  assert np.hypot(*(truth_pos[0] - truth_pos[1])) == pytest.approx(C["touch"], abs=1e-9)
+  assert np.hypot(*truth_vel[0]) < 0.1 * np.hypot(*ball_v)
+  update_without_ball(env, pos, vel, conf, np.zeros((env.task.players, 2)))
+  np.testing.assert_allclose(pos[0, 0], truth_pos[0], atol=1e-9)
+  np.testing.assert_allclose(vel[0, 0], truth_vel[0], atol=1e-9)
+  # A far agent does not feel the bounce: its ball flies on.
+  np.testing.assert_allclose(pos[2, 0], np.add(ball, ball_v), atol=1e-9)
+
+
+@pytest.mark.parametrize("power,direction", [(1.0, 0.0), (0.6, 0.5), (-0.8, 0.25)])
+def test_the_agents_own_kick_is_predicted_between_sees(power, direction):
+  env = field((0.6, 0.2), (0.1, -0.05))
+  pos, vel, conf = exact_beliefs(env)
+  kicked = np.zeros((env.task.players, 2))
+  row = np.array([KICK, power, direction, 0.0])
+  worldmodel.own_kick(1, pos[0], 0.0, row, C, kicked[0])
+  env.step(command(env, 0, KICK, power, direction))
+  update_without_ball(env, pos, vel, conf, kicked)
+  np.testing.assert_allclose(pos[0, 0], env.physics.positions()[0], atol=1e-9)
+  np.testing.assert_allclose(vel[0, 0], env.physics.velocities()[0], atol=1e-9)

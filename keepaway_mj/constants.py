@@ -55,7 +55,6 @@ class Constants(NamedTuple):
   hold_turn_distance: float
   freeze_speed: float
   shield_range: float
-  hold_offset: float
   pass_arrival_speed: float
   pass_full_power_fraction: float
   pass_power_margin: float
@@ -116,7 +115,6 @@ def _values(region: float) -> Constants:
       hold_turn_distance=F.hold_turn_distance,
       freeze_speed=F.freeze_speed,
       shield_range=F.shield_range,
-      hold_offset=math.radians(F.hold_offset_deg),
       pass_arrival_speed=F.pass_arrival_speed,
       pass_full_power_fraction=F.pass_full_power_fraction,
       pass_power_margin=F.pass_power_margin,

@@ -127,8 +127,7 @@ class Framework:
   taker_hold_distance: float = 0.595    # holdBall(0.3): the taker keeps the ball closer
   hold_turn_distance: float = 0.3       # ball this close to the spot: turn instead of kicking
   freeze_speed: float = 0.1             # m/cycle: a ball one kick cannot place is stopped only if faster
-  shield_range: float = 5.0             # shield when the opponent nearest the ball is this close to it, m
-  hold_offset_deg: float = 45.0         # the held ball's spot, turned from straight away from the opponent
+  shield_range: float = 5.0             # shield when the nearest opponent is this close, m
   pass_arrival_speed: float = 1.2       # m/cycle at the receiver
   pass_full_power_fraction: float = 0.85   # kick at full power if the ball still leaves this fast
   pass_power_margin: float = 1.05       # one kick may ask this much of the power available ...

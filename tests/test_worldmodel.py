@@ -41,9 +41,7 @@ def update_without_ball(env, pos, vel, conf, kicked):
   obs_pos = np.repeat(truth_pos[None], players, 0)
   obs_vel = np.repeat(truth_vel[None], players, 0)
   age = np.where(visible, 0.0, 1.0)
-  facing = np.zeros((players, players + 1))
-  worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), age, kicked, C, pos, vel, facing,
-                    conf)
+  worldmodel.update(visible, obs_pos, obs_vel, age, kicked, C, pos, vel, conf)
 
 
 @pytest.mark.parametrize("ball,ball_v", [((1.2, 0.0), (-1.5, 0.0)),      # a pass into the body

@@ -100,9 +100,8 @@ def _opponent_within(pos, x, y, first, distance):
 
 
 @njit(cache=True)
-def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepers, passing_to,
-               bundle, belief_pos, belief_vel, belief_heading, confidence, kicked, modes, rows,
-               states, teammates):
+def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, passing_to, bundle,
+               belief_pos, belief_vel, confidence, kicked, modes, rows, states, teammates):
   """Every player's beliefs, command and skill for one cycle, each from its own observation.
 
   For each forward at a decision step it also fills its state variables and its
@@ -110,8 +109,7 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepe
   kernel for the whole team, since each numba call costs about a microsecond.
   """
   c = bundle[0]
-  worldmodel.update(visible, obs_pos, obs_vel, obs_heading, age, kicked, c, belief_pos, belief_vel,
-                    belief_heading, confidence)
+  worldmodel.update(visible, obs_pos, obs_vel, age, kicked, c, belief_pos, belief_vel, confidence)
   deciding = 0
   for i in range(heading.shape[0]):
     me = i + 1
@@ -130,17 +128,19 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepe
 
 
 @njit(cache=True)
-def possession_command(me, action, teammates, pos, vel, facing, conf, heading, neck, keepers,
-                       passing_to, bundle, out):
+def possession_command(me, action, teammates, pos, vel, conf, heading, neck, keepers, passing_to,
+                       bundle, out):
   """Carries out a decision: Hold (0) or Pass(k) to teammates[k − 1]; returns the skill."""
   c = bundle[0]
   bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
   speed = math.sqrt(mvx * mvx + mvy * mvy)
   if action == 0:
-    opp = nearest(pos, bx, by, keepers + 1, pos.shape[0], -1)
+    # Shield from the opponent nearest the holder: the one nearest the ball swaps
+    # from cycle to cycle as the held ball moves about, and the ball would follow.
+    opp = nearest(pos, mx, my, keepers + 1, pos.shape[0], -1)
     hold_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1],
-              c.hold_distance, c, out, facing[opp])
+              c.hold_distance, c, out)
     skill = HOLD
   else:
     to = teammates[action - 1]
@@ -209,9 +209,9 @@ class Team:
     self._heading, self._neck = observation["self_heading"], observation["self_neck"]
     deciding = team_cycle(
         observation["visible"], observation["position"], observation["velocity"],
-        observation["heading"], observation["age"], self._heading, self._neck, self.keepers,
-        self.passing_to, self.c, world.position, world.velocity, world.heading, world.confidence,
-        world.kicked, self.modes, self.rows, self.states, self.teammates)
+        observation["age"], self._heading, self._neck, self.keepers, self.passing_to, self.c,
+        world.position, world.velocity, world.confidence, world.kicked, self.modes, self.rows,
+        self.states, self.teammates)
     if not deciding:
       return []
     return [i for i in range(self.keepers) if self.modes[i] == DECIDE]
@@ -229,9 +229,9 @@ class Team:
                        f"(pass to the k-th nearest teammate), got {action!r}")
     world = self.world
     self.modes[i] = possession_command(i + 1, int(action), self.teammates[i], world.position[i],
-                                       world.velocity[i], world.heading[i], world.confidence[i],
-                                       self._heading[i], self._neck[i], self.keepers,
-                                       self.passing_to, self.c, self.rows[i])
+                                       world.velocity[i], world.confidence[i], self._heading[i],
+                                       self._neck[i], self.keepers, self.passing_to, self.c,
+                                       self.rows[i])
 
   def send(self) -> dict:
     """This cycle's action for `env.step`, once every decision is carried out."""

@@ -20,13 +20,11 @@ from keepaway_mj.skills.movement import KICK
 
 
 @njit(cache=True)
-def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, c, pos, vel, facing, conf):
+def update(visible, obs_pos, obs_vel, age, kicked, c, pos, vel, conf):
   """Advances every agent's beliefs (agents, objects, ...) by one cycle, in place.
 
-  Other players' body directions are the last perceived ones (no prediction).
-
   Args:
-    visible, obs_pos, obs_vel, obs_heading, age: the observation's arrays.
+    visible, obs_pos, obs_vel, age: the observation's arrays.
     kicked: (agents, 2) each agent's own kick acceleration of last cycle (m/cycle²).
     bundle: `constants.make()`'s array.
   """
@@ -36,7 +34,6 @@ def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, c, pos, vel, fac
       if visible[i, j]:
         for k in range(2):
           pos[i, j, k], vel[i, j, k] = obs_pos[i, j, k], obs_vel[i, j, k]
-        facing[i, j] = obs_heading[i, j]
       elif math.isinf(age[i, j]):
         for k in range(2):
           pos[i, j, k], vel[i, j, k] = 0.0, 0.0
@@ -107,13 +104,11 @@ def own_kick(me, pos, heading, row, c, kicked_out):
 
 
 class WorldModel:
-  """Beliefs of every agent: position, velocity (agents, objects, 2), body direction and
-  confidence (agents, objects)."""
+  """Beliefs of every agent: position, velocity (agents, objects, 2) and confidence."""
 
   def __init__(self, agents: int):
     self.position = np.zeros((agents, agents + 1, 2))
     self.velocity = np.zeros((agents, agents + 1, 2))
-    self.heading = np.zeros((agents, agents + 1))
     self.confidence = np.zeros((agents, agents + 1))
     self.kicked = np.zeros((agents, 2))
 
@@ -121,6 +116,5 @@ class WorldModel:
     """Forgets everything, for a new episode."""
     self.position[:] = 0.0
     self.velocity[:] = 0.0
-    self.heading[:] = 0.0
     self.confidence[:] = 0.0
     self.kicked[:] = 0.0

@@ -10,9 +10,6 @@ first, then players (object i + 1 is agent i):
 
   position  (agents, objects, 2)  last perceived world position, m
   velocity  (agents, objects, 2)  last perceived velocity, m/cycle
-  heading   (agents, objects)     last perceived body direction of each player, rad (world
-                                  frame, in (−π, π]; 0 for the ball), as the see's body facing
-                                  direction, rounded like every direction
   visible   (agents, objects)     seen in this cycle's see message
   age       (agents, objects)     cycles since last seen (inf: never yet)
   self_position, self_velocity (agents, 2), self_heading and self_neck (agents,):
@@ -46,7 +43,6 @@ def observation_spec(agents: int):
   shapes = collections.OrderedDict([
       ("position", ((agents, objects, 2), np.float64)),
       ("velocity", ((agents, objects, 2), np.float64)),
-      ("heading", ((agents, objects), np.float64)),
       ("visible", ((agents, objects), np.bool_)),
       ("age", ((agents, objects), np.float64)),
       ("self_position", ((agents, 2), np.float64)),
@@ -66,8 +62,8 @@ def quantise_distance(d, log_step=VISION.dist_log_step, step=VISION.dist_step):
 
 
 @njit(cache=True)
-def _see_kernel(cycle, sees, pos, vel, heading, neck, position, velocity, facing, last_seen,
-                visible, half_cone, visible_distance, dir_step, log_step, step):
+def _see_kernel(cycle, sees, pos, vel, heading, neck, position, velocity, last_seen, visible,
+                half_cone, visible_distance, dir_step, log_step, step):
   """Updates each seeing agent's perceptions of every other object in place."""
   agents, objects = heading.shape[0], pos.shape[0]
   for i in range(agents):
@@ -89,27 +85,8 @@ def _see_kernel(cycle, sees, pos, vel, heading, neck, position, velocity, facing
       scale = dq / max(d, EPS)
       velocity[i, j, 0] = vel[j, 0] * scale
       velocity[i, j, 1] = vel[j, 1] * scale
-      if j > 0:
-        body = (heading[j - 1] - h + math.pi) % (2.0 * math.pi) - math.pi
-        facing[i, j] = _wrap(np.rint(body / dir_step) * dir_step + h)
       last_seen[i, j] = cycle
       visible[i, j] = True
-
-
-@njit(cache=True)
-def _wrap(a):
-  """a folded into (−π, π]."""
-  return math.pi - (math.pi - a) % (2.0 * math.pi)
-
-
-@njit(cache=True)
-def _headings(heading, agents):
-  """(agents, objects): every player's true body direction, as every agent sees it."""
-  facing = np.zeros((agents, agents + 1))
-  for i in range(agents):
-    for j in range(agents):
-      facing[i, j + 1] = _wrap(heading[j])
-  return facing
 
 
 def see_schedule(phases_ms: np.ndarray) -> np.ndarray:
@@ -131,10 +108,9 @@ class _Vision:
     self.agents = agents
     self._own = (np.arange(agents), np.arange(agents) + 1)
 
-  def _observation(self, position, velocity, facing, visible, age, pos, vel, heading, neck):
+  def _observation(self, position, velocity, visible, age, pos, vel, heading, neck):
     return collections.OrderedDict([
-        ("position", position), ("velocity", velocity), ("heading", facing),
-        ("visible", visible), ("age", age),
+        ("position", position), ("velocity", velocity), ("visible", visible), ("age", age),
         ("self_position", pos[1:].copy()), ("self_velocity", vel[1:].copy()),
         ("self_heading", heading.copy()), ("self_neck", neck.copy()),
     ])
@@ -162,8 +138,7 @@ class FullVision(_Vision):
     del cycle
     n = self.agents
     position, velocity = _everyone_sees(pos, vel, n)
-    return self._observation(position, velocity, _headings(heading, n),
-                             np.ones((n, n + 1), np.bool_),
+    return self._observation(position, velocity, np.ones((n, n + 1), np.bool_),
                              np.zeros((n, n + 1)), pos, vel, heading, neck)
 
 
@@ -185,7 +160,6 @@ class LimitedVision(_Vision):
     self._schedule = see_schedule(rng.integers(0, phases, n) * VISION.see_phase_ms)
     self._position = np.zeros((n, n + 1, 2))
     self._velocity = np.zeros((n, n + 1, 2))
-    self._facing = np.zeros((n, n + 1))
     self._last_seen = np.full((n, n + 1), -np.inf)
     # Every agent gets its first see as the episode starts.
     return self._see(0, np.ones(n, bool), pos, vel, heading, neck)
@@ -197,16 +171,14 @@ class LimitedVision(_Vision):
     n = self.agents
     visible = np.zeros((n, n + 1), np.bool_)
     _see_kernel(cycle, sees, pos, vel, heading, neck, self._position, self._velocity,
-                self._facing, self._last_seen, visible, self.half_cone, VISION.visible_distance, DIR_STEP,
+                self._last_seen, visible, self.half_cone, VISION.visible_distance, DIR_STEP,
                 VISION.dist_log_step, VISION.dist_step)
     own = self._own
     self._position[own] = pos[1:]
     self._velocity[own] = vel[1:]
-    self._facing[own] = np.pi - (np.pi - heading) % (2.0 * np.pi)
     self._last_seen[own] = cycle
     visible[own] = True
-    return self._observation(self._position.copy(), self._velocity.copy(), self._facing.copy(),
-                             visible,
+    return self._observation(self._position.copy(), self._velocity.copy(), visible,
                              cycle - self._last_seen, pos, vel, heading, neck)
 
 

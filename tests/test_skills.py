@@ -231,6 +231,24 @@ def test_holdball_keeps_the_ball_kickable_with_no_opponent_near():
   assert commands.count(KICK) <= 5 and set(commands) <= {KICK, TURN}
 
 
+def test_holdball_moves_a_resting_ball_that_one_kick_cannot_place():
+  # The ball 1 m behind the body: a kick there has f ≈ 0.53 (1.43 m/cycle), short of the
+  # 1.875 m to the spot ahead.  kickBallCloseToBody kicks at full power toward the spot
+  # (stopping a resting ball would be a zero kick, forever) and finishes next cycle.
+  env = field([-1.0, 0.0], [0.0, 0.0])
+  out = np.zeros(4)
+  for t in range(3):
+    pos, vel, head = true_state(env)
+    assert np.hypot(*(pos[0] - pos[1])) <= KICKABLE
+    hold_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], pos[0, 0], pos[0, 1],
+              vel[0, 0], vel[0, 1], pos[5, 0], pos[5, 1], C["hold_distance"], C, out)
+    if t == 0:
+      assert out[0] == KICK and out[1] == 1.0
+    send(env, 0, out)
+  pos = env.physics.positions()
+  assert np.hypot(*(pos[0] - [C["hold_distance"], 0.0])) <= C["hold_turn_distance"]
+
+
 def test_holdball_puts_the_ball_on_the_far_side_of_the_opponent_in_one_kick():
   others = [[3.0, 0.0], [-14.0, 19.0], [14.0, 19.0], [19.0, 19.0]]   # keeper 1 plays the opponent
   env = field([0.6, 0.3], [0.0, 0.0], others=others)

@@ -54,6 +54,9 @@ class Constants(NamedTuple):
   taker_hold_distance: float
   hold_turn_distance: float
   freeze_speed: float
+  freeze_reach_fraction: float
+  freeze_fallback_fraction: float
+  freeze_fallback_margin: float
   shield_range: float
   pass_arrival_speed: float
   pass_full_power_fraction: float
@@ -114,6 +117,9 @@ def _values(region: float) -> Constants:
       taker_hold_distance=F.taker_hold_distance,
       hold_turn_distance=F.hold_turn_distance,
       freeze_speed=F.freeze_speed,
+      freeze_reach_fraction=F.freeze_reach_fraction,
+      freeze_fallback_fraction=F.freeze_fallback_fraction,
+      freeze_fallback_margin=F.freeze_fallback_margin,
       shield_range=F.shield_range,
       pass_arrival_speed=F.pass_arrival_speed,
       pass_full_power_fraction=F.pass_full_power_fraction,

@@ -127,6 +127,9 @@ class Framework:
   taker_hold_distance: float = 0.595    # holdBall(0.3): the taker keeps the ball closer
   hold_turn_distance: float = 0.3       # ball this close to the spot: turn instead of kicking
   freeze_speed: float = 0.1             # m/cycle: a ball one kick cannot place is stopped only if faster
+  freeze_reach_fraction: float = 0.8    # × kickable radius: a stopped ball this near the next body position will do
+  freeze_fallback_fraction: float = 0.7  # × kickable radius: else kick it to this far from there
+  freeze_fallback_margin: float = 0.1   # m: ... or this much nearer than it is
   shield_range: float = 5.0             # shield when the nearest opponent is this close, m
   pass_arrival_speed: float = 1.2       # m/cycle at the receiver
   pass_full_power_fraction: float = 0.85   # kick at full power if the ball still leaves this fast

@@ -19,7 +19,7 @@ from keepaway_mj.skills import FACE_BALL, HOLD
 from keepaway_mj.skills.getopen import congestion, get_open, get_open_command, pass_blocked
 from keepaway_mj.skills.gotoball import ball_after, go_to_ball, intercept, reach_radius
 from keepaway_mj.skills.holdball import hold_ball
-from keepaway_mj.skills.kicking import kick_to_spot
+from keepaway_mj.skills.kicking import freeze_ball, kick_to_spot
 from keepaway_mj.skills.look import neck_toward
 from keepaway_mj.skills.movement import move_to
 from keepaway_mj.skills.passball import pass_ball, pass_speed
@@ -247,6 +247,20 @@ def test_holdball_moves_a_resting_ball_that_one_kick_cannot_place():
     send(env, 0, out)
   pos = env.physics.positions()
   assert np.hypot(*(pos[0] - [C["hold_distance"], 0.0])) <= C["hold_turn_distance"]
+
+
+def test_a_freeze_that_would_leave_the_ball_behind_kicks_it_toward_the_body():
+  # The player coasts away at 0.4 m/cycle: a ball stopped where it is would lie 1.2 m from
+  # the body next cycle, out of reach.  freezeBall instead kicks it to 0.7 × 1.085 m from
+  # where the body will be.
+  env = field([0.8, 0.0], [0.0, 0.0], ball_v=[0.3, 0.0], me_v=[-0.4, 0.0])
+  out = np.zeros(4)
+  freeze_ball(0.0, 0.0, -0.4, 0.0, 0.0, 0.8, 0.0, 0.3, 0.0, C, out)
+  assert out[0] == KICK
+  send(env, 0, out)
+  pos = env.physics.positions()
+  np.testing.assert_allclose(pos[1], [-0.4, 0.0], atol=1e-9)
+  np.testing.assert_allclose(pos[0], [-0.4 + 0.7 * KICKABLE, 0.0], atol=1e-9)
 
 
 def test_holdball_puts_the_ball_on_the_far_side_of_the_opponent_in_one_kick():

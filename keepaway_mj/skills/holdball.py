@@ -44,4 +44,5 @@ def hold_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_v
   if (nx - x) ** 2 + (ny - y) ** 2 <= c.hold_turn_distance ** 2:
     turn_toward(heading, facing, math.sqrt(me_vx ** 2 + me_vy ** 2), c, out)
     return
-  kick_close_to_body(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c, out)
+  kick_close_to_body(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c,
+                     out)

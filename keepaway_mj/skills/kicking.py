@@ -48,13 +48,26 @@ def kick_to_spot(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c,
 
 
 @njit(cache=True)
-def freeze_ball(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, c, out):
-  """Fills `out` with the kick that stops the ball (freezeBall)."""
-  kick_to_velocity(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, 0.0, 0.0, c, out)
+def freeze_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c, out):
+  """Fills `out` with freezeBall's kick: stop the ball, or, if it would then lie out of easy
+  reach of where the body will be (0.8 × 1.085 m), kick it toward the body instead, to
+  0.7 × 1.085 m (or 0.1 m nearer than it is) from there."""
+  need = kick_to_velocity(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, 0.0, 0.0, c, out)
+  left = max(0.0, 1.0 - 1.0 / need) if need > 0.0 else 0.0     # the speed a full kick leaves
+  nx, ny = me_x + me_vx, me_y + me_vy
+  dx, dy = ball_x + left * ball_vx - nx, ball_y + left * ball_vy - ny
+  if dx * dx + dy * dy < (c.freeze_reach_fraction * c.kickable_radius) ** 2:
+    return
+  bx, by = ball_x - nx, ball_y - ny
+  d = math.sqrt(bx * bx + by * by)
+  r = min(c.freeze_fallback_fraction * c.kickable_radius, d - c.freeze_fallback_margin)
+  x, y = (nx + r * bx / d, ny + r * by / d) if d > 0.0 else (nx, ny)
+  kick_to_spot(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c, out)
 
 
 @njit(cache=True)
-def kick_close_to_body(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c, out):
+def kick_close_to_body(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, x, y,
+                       c, out):
   """Fills `out` with kickBallCloseToBody's command to put the ball on (x, y) next cycle.
 
   If one kick cannot, a moving ball is stopped first; a slow one gets the full-power
@@ -63,4 +76,4 @@ def kick_close_to_body(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x,
   """
   if kick_to_spot(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c, out) > 1.0 and (
       ball_vx * ball_vx + ball_vy * ball_vy > c.freeze_speed ** 2):
-    freeze_ball(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)
+    freeze_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)

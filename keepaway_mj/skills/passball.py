@@ -41,7 +41,7 @@ def pass_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_v
     fastest = along + math.sqrt(reach) if reach > 0.0 else 0.0
     if fastest < c.pass_full_power_fraction * c.ball_speed_max:
       if gain > c.pass_full_power_fraction * c.ball_speed_max:
-        freeze_ball(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)
+        freeze_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)
       else:
         _to_front(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)
       return False
@@ -60,4 +60,5 @@ def _to_front(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_v
   """Too weak from here: kickBallCloseToBody(0), the ball to the spot just ahead of the body."""
   x = me_x + me_vx + c.front_distance * math.cos(heading)
   y = me_y + me_vy + c.front_distance * math.sin(heading)
-  kick_close_to_body(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c, out)
+  kick_close_to_body(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c,
+                     out)

@@ -2,12 +2,13 @@
 
 After the framework's `holdBall`: with an opponent within 5 m the ball goes to the
 spot `hold_distance` from where the body will be next cycle, in the direction from
-that opponent to the player (the framework offsets it 45° by the opponent's body
-angle, which our players do not perceive; an offset toward the ball's side measured
-shorter holds, 2.72 s against 3.01 s for Always Hold); otherwise straight ahead of the body.  The ball is placed in one kick, or stopped
-first if one kick cannot place it; if it will already lie within 0.3 m of the spot,
-the player turns its body away from the opponent instead, which keeps the ball
-shielded and the next kick strong.
+that opponent to the player; otherwise straight ahead of the body.  (The framework
+turns the spot 45° from the side the opponent's body faces; with full vision that
+live-locks our game, see the README's "Where we differ".)  The ball is placed in one
+kick (`kickBallCloseToBody`: if one kick cannot, a moving ball is stopped first and
+a slow one gets the full-power kick toward the spot); if it will already lie within
+0.3 m of the spot, the player turns its body away from the opponent instead, which
+keeps the ball shielded and the next kick strong.
 """
 
 import math

@@ -122,9 +122,9 @@ def test_bad_learner_parameters_are_rejected():
 
 
 def test_a_seeded_short_run_improves_and_beats_hand_coded(tmp_path):
-  # Measured (seed 0, 2.5 simulated hours, α = 0.25): 794 episodes; the first 400 average
-  # 10.30 s, the first 500 10.64 s, the last 400 12.37 s; hand-coded (2001) holds
-  # 8.39 ± 0.45 s over 400 episodes.  As in the paper, the learner beats hand-coded early.
+  # Measured (seed 0, 2.5 simulated hours, α = 0.25): 799 episodes; the first 400 average
+  # 10.31 s, the first 500 10.92 s, the last 400 12.26 s; hand-coded (2001) holds
+  # 8.11 ± 0.49 s over 400 episodes.  As in the paper, the learner beats hand-coded early.
   from keepaway_mj.experiments import benchmarks
   config = learning.LearnConfig(hours=2.5, alpha=0.25, seed=0, window=400)
   result = learning.run(config, tmp_path)

@@ -54,12 +54,17 @@ class Constants(NamedTuple):
   hold_distance: float
   taker_hold_distance: float
   hold_turn_distance: float
+  freeze_speed: float
+  freeze_reach_fraction: float
+  freeze_fallback_fraction: float
+  freeze_fallback_margin: float
   shield_range: float
   pass_arrival_speed: float
   pass_full_power_fraction: float
   pass_power_margin: float
   pass_power_margin_pressed: float
   pass_pressed_range: float
+  front_distance: float
   getopen_grid: int
   getopen_half_span: float      # m either side of the centre
   getopen_face_range: float

@@ -19,7 +19,7 @@ from keepaway_mj.skills import FACE_BALL, GOTOBALL, HOLD, taker
 from keepaway_mj.skills.getopen import congestion, get_open, get_open_command, pass_blocked
 from keepaway_mj.skills.gotoball import ball_after, go_to_ball, intercept, reach_radius
 from keepaway_mj.skills.holdball import hold_ball
-from keepaway_mj.skills.kicking import kick_to_spot
+from keepaway_mj.skills.kicking import freeze_ball, kick_to_spot
 from keepaway_mj.skills.look import neck_toward
 from keepaway_mj.skills.movement import move_to
 from keepaway_mj.skills.passball import pass_ball, pass_speed
@@ -98,8 +98,6 @@ def test_a_pass_leaves_at_pass_speed_and_arrives_at_1_2_m_per_cycle(distance):
   assert 1.2 - 0.06 * speed[arrived] / 0.94 <= speed[arrived] <= 1.2 + 1e-9
 
 
-@pytest.mark.xfail(strict=True, reason="passball.py: a resting ball whose front spot is out of one "
-                   "kick's reach gets freeze_ball, a zero-power kick, every cycle: the pass stalls")
 def test_a_pass_from_a_weak_spot_first_brings_the_ball_in_front_then_arrives():
   # The ball 1 m behind the body: a kick there has f ≈ 0.53, too weak for a 15 m pass
   # (it would need more than 105% of full power), so the first kick only repositions it.
@@ -231,6 +229,38 @@ def test_holdball_keeps_the_ball_kickable_with_no_opponent_near():
   spot = pos[1] + C["hold_distance"] * np.array([math.cos(h), math.sin(h)])
   assert np.hypot(*(pos[0] - spot)) <= C["hold_turn_distance"]
   assert commands.count(KICK) <= 5 and set(commands) <= {KICK, TURN}
+
+
+def test_holdball_moves_a_resting_ball_that_one_kick_cannot_place():
+  # The ball 1 m behind the body: a kick there has f ≈ 0.53 (1.43 m/cycle), short of the
+  # 1.875 m to the spot ahead.  kickBallCloseToBody kicks at full power toward the spot
+  # (stopping a resting ball would be a zero kick, forever) and finishes next cycle.
+  env = field([-1.0, 0.0], [0.0, 0.0])
+  out = np.zeros(4)
+  for t in range(3):
+    pos, vel, head = true_state(env)
+    assert np.hypot(*(pos[0] - pos[1])) <= KICKABLE
+    hold_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], pos[0, 0], pos[0, 1],
+              vel[0, 0], vel[0, 1], pos[5, 0], pos[5, 1], C["hold_distance"], C, out)
+    if t == 0:
+      assert out[0] == KICK and out[1] == 1.0
+    send(env, 0, out)
+  pos = env.physics.positions()
+  assert np.hypot(*(pos[0] - [C["hold_distance"], 0.0])) <= C["hold_turn_distance"]
+
+
+def test_a_freeze_that_would_leave_the_ball_behind_kicks_it_toward_the_body():
+  # The player coasts away at 0.4 m/cycle: a ball stopped where it is would lie 1.2 m from
+  # the body next cycle, out of reach.  freezeBall instead kicks it to 0.7 × 1.085 m from
+  # where the body will be.
+  env = field([0.8, 0.0], [0.0, 0.0], ball_v=[0.3, 0.0], me_v=[-0.4, 0.0])
+  out = np.zeros(4)
+  freeze_ball(0.0, 0.0, -0.4, 0.0, 0.0, 0.8, 0.0, 0.3, 0.0, C, out)
+  assert out[0] == KICK
+  send(env, 0, out)
+  pos = env.physics.positions()
+  np.testing.assert_allclose(pos[1], [-0.4, 0.0], atol=1e-9)
+  np.testing.assert_allclose(pos[0], [-0.4 + 0.7 * KICKABLE, 0.0], atol=1e-9)
 
 
 def test_holdball_puts_the_ball_on_the_far_side_of_the_opponent_in_one_kick():

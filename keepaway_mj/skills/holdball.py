@@ -2,19 +2,20 @@
 
 After the framework's `holdBall`: with an opponent within 5 m the ball goes to the
 spot `hold_distance` from where the body will be next cycle, in the direction from
-that opponent to the player (the framework offsets it 45° by the opponent's body
-angle, which our players do not perceive; an offset toward the ball's side measured
-shorter holds, 2.72 s against 3.01 s for Always Hold); otherwise straight ahead of the body.  The ball is placed in one kick, or stopped
-first if one kick cannot place it; if it will already lie within 0.3 m of the spot,
-the player turns its body away from the opponent instead, which keeps the ball
-shielded and the next kick strong.
+that opponent to the player; otherwise straight ahead of the body.  (The framework
+turns the spot 45° from the side the opponent's body faces; with full vision that
+live-locks our game, see the README's "Where we differ".)  The ball is placed in one
+kick (`kickBallCloseToBody`: if one kick cannot, a moving ball is stopped first and
+a slow one gets the full-power kick toward the spot); if it will already lie within
+0.3 m of the spot, the player turns its body away from the opponent instead, which
+keeps the ball shielded and the next kick strong.
 """
 
 import math
 
 from numba import njit
 
-from keepaway_mj.skills.kicking import freeze_ball, kick_to_spot
+from keepaway_mj.skills.kicking import kick_close_to_body
 from keepaway_mj.skills.movement import turn_toward
 
 
@@ -44,5 +45,5 @@ def hold_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_v
   if (nx - x) ** 2 + (ny - y) ** 2 <= c.hold_turn_distance ** 2:
     turn_toward(heading, facing, math.sqrt(me_vx ** 2 + me_vy ** 2), c, out)
     return
-  if kick_to_spot(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c, out) > 1.0:
-    freeze_ball(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)
+  kick_close_to_body(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c,
+                     out)

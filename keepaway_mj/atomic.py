@@ -1,13 +1,24 @@
 """Atomic file writes: write to a temporary file beside the target, then rename.
 
-An interrupted run therefore never leaves a half-written result.
+An interrupted run therefore never leaves a half-written result; what a kill leaves
+is at most a temporary file, which `remove_leftovers` clears on the next start.
+Files get the permissions the umask gives (0644 under the usual 022), as `open` would.
 """
 
 import contextlib
 import json
+import math
 import os
 import pathlib
 import tempfile
+
+TMP_SUFFIX = ".tmp"
+
+
+def _umask() -> int:
+  mask = os.umask(0o022)      # the only way to read it is to set it
+  os.umask(mask)
+  return mask
 
 
 @contextlib.contextmanager
@@ -15,8 +26,9 @@ def replacing(path, mode="w"):
   """Opens a temporary file that replaces `path` only when the block finishes cleanly."""
   path = pathlib.Path(path)
   path.parent.mkdir(parents=True, exist_ok=True)
-  fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+  fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=TMP_SUFFIX)
   try:
+    os.fchmod(fd, 0o666 & ~_umask())      # mkstemp makes 0600
     with os.fdopen(fd, mode) as f:
       yield f
     os.replace(tmp, path)
@@ -25,14 +37,42 @@ def replacing(path, mode="w"):
     raise
 
 
+def remove_leftovers(folder) -> list:
+  """Deletes the temporary files killed writes left in `folder`; returns their names.
+
+  Only for a folder no other process is writing (hold its run lock).
+  """
+  folder = pathlib.Path(folder)
+  if not folder.is_dir():
+    return []
+  gone = []
+  for p in folder.glob(f".*{TMP_SUFFIX}"):
+    if p.is_file():
+      p.unlink()
+      gone.append(p.name)
+  return sorted(gone)
+
+
+def strict(data):
+  """`data` with every non-finite float as None: strict JSON has no Infinity or NaN."""
+  if isinstance(data, float) and not math.isfinite(data):
+    return None
+  if isinstance(data, dict):
+    return {k: strict(v) for k, v in data.items()}
+  if isinstance(data, (list, tuple)):
+    return [strict(v) for v in data]
+  return data
+
+
 def write_text(path, text: str) -> None:
   with replacing(path) as f:
     f.write(text)
 
 
 def write_json(path, data) -> None:
+  """Writes strict JSON (an unlimited time limit, say, becomes null)."""
   with replacing(path) as f:
-    json.dump(data, f, indent=2)
+    json.dump(strict(data), f, indent=2, allow_nan=False)
     f.write("\n")
 
 

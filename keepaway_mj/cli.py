@@ -19,11 +19,12 @@ import argparse
 import contextlib
 import dataclasses
 import inspect
+import sys
 import typing
 
 from keepaway_mj.configs import option
 from keepaway_mj.decisions.policies import POLICIES
-from keepaway_mj.experiments import benchmarks, demo, figure7, learning, replay
+from keepaway_mj.experiments import benchmarks, demo, figure7, learning, replay, runs
 from keepaway_mj.experiments import policy_evaluation as pe
 from keepaway_mj.learning import LEARNERS
 from keepaway_mj.learning import OPTIONS as LEARNER_OPTIONS
@@ -63,9 +64,11 @@ def rerun_recording(path, name: str):
 class LearnCommand(learning.LearnConfig):
   """A learning run as `learn` starts it: its config, and where it goes."""
 
-  out: str = option("results/learn", "the run's folder")
-  resume: str | None = option(None, "continue the interrupted run in this folder", metavar="DIR")
-  rerun: str | None = option(None, "record play, action values and the curve", metavar="OUT.rrd")
+  out: str = option("results/learn", "the run's folder", path="folder")
+  resume: str | None = option(None, "continue the interrupted run in this folder (with --hours: "
+                              "extend it to that many hours)", metavar="DIR")
+  rerun: str | None = option(None, "record play, action values and the curve", metavar="OUT.rrd",
+                             path="file")
   rerun_every: int = option(100, "record every N-th episode's play", positive=True)
 
   def learn_config(self) -> learning.LearnConfig:
@@ -97,18 +100,42 @@ def run_figure7(config: figure7.Figure7Config) -> None:
   print(f"wrote {config.out}/learning_curve.png and {config.out}/summary.json")
 
 
+def given_flags(config) -> set:
+  """The fields the command line named (`parse` records them); else those off their default."""
+  given = getattr(config, "given", None)
+  if given is not None:
+    return set(given)
+  return {f.name for f in dataclasses.fields(config) if getattr(config, f.name) != f.default}
+
+
+def resumed_config(command: LearnCommand) -> learning.LearnConfig:
+  """The checkpoint's run with the flags given beside --resume; `learning.run` refuses any
+  that would change the run (only --hours, to extend it, and --checkpoint-minutes may)."""
+  given = given_flags(command)
+  if "out" in given:
+    raise ValueError("--out does not apply with --resume: the run stays in its folder")
+  saved = learning.config_from_checkpoint(learning.load_checkpoint(
+      f"{command.resume}/checkpoint.npz"))
+  changes = {name: getattr(command, name) for name in given
+             if name in {f.name for f in dataclasses.fields(learning.LearnConfig)}}
+  config = dataclasses.replace(saved, **changes)
+  config.check()
+  learning.check_resumable(saved, 0, config)
+  return config
+
+
 @EXPERIMENTS.add("learn", label="one learning run")
 def run_learn(command: LearnCommand) -> None:
   if command.resume:
-    out = command.resume
-    config = learning.config_from_checkpoint(learning.load_checkpoint(f"{out}/checkpoint.npz"))
+    out, config = command.resume, resumed_config(command)
   else:
     out, config = command.out, command.learn_config()
-  with rerun_recording(command.rerun, f"learn-{config.seed}") as rec, \
+  with runs.stopping_on_signals() as stop, \
+      rerun_recording(command.rerun, f"learn-{config.seed}") as rec, \
       hours_bar(config.hours, 2) as bar:
     views = learning.rerun_views(rec, config, command.rerun_every) if rec else []
     result = learning.run(config, out, resume=bool(command.resume), progress=bar,
-                          recorders=views)
+                          recorders=views, stop=stop)
   print(f"{result['episodes']} episodes, {result['sim_hours']:.2f} simulated h in "
         f"{result['wall_s']:.0f} s ({result['real_time_factor']}x real time); mean of the last "
         f"{min(result['episodes'], config.window)}: {result['final_mean_s']:.2f} s")
@@ -136,7 +163,7 @@ def run_policy_eval(config: pe.EvalConfig) -> None:
   print(f"std of (estimate − return) on {s['test_steps']} test steps: constant "
         f"{s['constant_std']:.3f}, Monte Carlo {s['mc_std']:.3f} ({s['mc_reduction_pct']:.1f}% "
         f"less), TD(0) {s['td_std']:.3f} ({s['td_reduction_pct']:.1f}% less); MC vs TD "
-        f"p = {s['mc_vs_td_p']:.2f}")
+        f"{pe.format_p(s['mc_vs_td_p'])}")
   print(f"wrote {config.out}/summary.json, table.csv, figure5.png and dataset.npz")
 
 
@@ -164,18 +191,33 @@ def field_help(config: type, field: dataclasses.Field) -> str:
   return f"{field.metadata['help']} (default: {default})"
 
 
+GIVEN = "_given"      # the namespace attribute that lists the flags a command line named
+
+
+def _noting(action: type) -> type:
+  """`action` that also notes its field among those given (a flag set to its default counts)."""
+  class Noting(action):
+    def __call__(self, parser, namespace, values, option_string=None):
+      super().__call__(parser, namespace, values, option_string)
+      setattr(namespace, GIVEN, getattr(namespace, GIVEN, set()) | {self.dest})
+  return Noting
+
+
+STORE, STORE_TRUE = _noting(argparse._StoreAction), _noting(argparse._StoreTrueAction)
+
+
 def add_options(parser: argparse.ArgumentParser, config: type) -> None:
   """One flag per field of the dataclass `config`, with its type, default, choices and help."""
   for f in dataclasses.fields(config):
     flag, help_text = "--" + f.name.replace("_", "-"), field_help(config, f)
     kind = next((t for t in typing.get_args(f.type) if t is not type(None)), f.type)
     if kind is bool:
-      parser.add_argument(flag, dest=f.name, action="store_true", help=help_text)
+      parser.add_argument(flag, dest=f.name, action=STORE_TRUE, help=help_text)
       continue
     required = f.default is dataclasses.MISSING
     parser.add_argument(flag, dest=f.name, type=kind, choices=f.metadata["choices"],
                         metavar=f.metadata["metavar"], required=required, help=help_text,
-                        **({} if required else {"default": f.default}))
+                        action=STORE, **({} if required else {"default": f.default}))
 
 
 def parser() -> argparse.ArgumentParser:
@@ -189,17 +231,27 @@ def parser() -> argparse.ArgumentParser:
 
 
 def parse(argv=None, p=None) -> tuple[str, object]:
-  """The experiment a command line names (`DEFAULT_EXPERIMENT` if none) and its config."""
+  """The experiment a command line names (`DEFAULT_EXPERIMENT` if none) and its config.
+
+  The config's attribute `given` (not a field) holds the names of the flags given.
+  """
   p = p or parser()
   args = vars(p.parse_args(argv))
   if args["experiment"] is None:
     args = vars(p.parse_args([DEFAULT_EXPERIMENT]))
   name = args.pop("experiment")
-  return name, config_class(EXPERIMENTS[name])(**args)
+  given = frozenset(args.pop(GIVEN, ()))
+  config = config_class(EXPERIMENTS[name])(**args)
+  object.__setattr__(config, "given", given)
+  return name, config
 
 
 def main(argv=None) -> int:
-  """Runs the experiment the command line asks for; a bad value exits with its message."""
+  """Runs the experiment the command line asks for; returns the exit status.
+
+  A bad value exits with its message (status 2).  A learning run stopped by SIGINT or
+  SIGTERM checkpoints and says how to resume it (status 128 + the signal's number).
+  """
   p = parser()
   name, config = parse(argv, p)
   try:
@@ -207,4 +259,11 @@ def main(argv=None) -> int:
     EXPERIMENTS[name](config)
   except ValueError as e:
     p.error(str(e))
+  except runs.Interrupted as e:
+    command = "python train.py" if p.prog.endswith(".py") else p.prog
+    print(f"{e}; resume with: {command} learn --resume {e.folder}", file=sys.stderr)
+    return 128 + e.signum
+  except KeyboardInterrupt:
+    print("interrupted", file=sys.stderr)
+    return 130
   return 0

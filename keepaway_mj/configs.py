@@ -15,7 +15,7 @@ from keepaway_mj.tasks.vision import VISIONS
 
 
 def option(default, help: str, *, choices=None, positive=False, non_negative=False,
-           metavar=None) -> dataclasses.Field:
+           metavar=None, path=None) -> dataclasses.Field:
   """A config field with its default (`dataclasses.MISSING`: required) and help.
 
   Args:
@@ -23,9 +23,12 @@ def option(default, help: str, *, choices=None, positive=False, non_negative=Fal
     positive: the value must be > 0 (an integer field: >= 1).
     non_negative: the value must be >= 0.
     metavar: the value's name in the command line's help.
+    path: "folder" (to be written into; missing parents are made) or "file" (to be
+      written, in an existing folder): `check` makes sure it can be, before any work.
   """
   return dataclasses.field(default=default, metadata=dict(
-      help=help, choices=choices, positive=positive, non_negative=non_negative, metavar=metavar))
+      help=help, choices=choices, positive=positive, non_negative=non_negative, metavar=metavar,
+      path=path))
 
 
 def seed_option() -> dataclasses.Field:
@@ -55,6 +58,10 @@ class Config:
       if bound and not _within(value, f.type is int, bound == "positive"):
         raise ValueError(f"{f.name} must be a {bound} {'integer' if f.type is int else 'number'}, "
                          f"got {value!r}")
+      if meta.get("path") and value is not None:
+        from keepaway_mj.experiments import runs
+        flag = "--" + f.name.replace("_", "-")
+        (runs.check_folder if meta["path"] == "folder" else runs.check_file)(value, flag)
 
 
 def _within(value, integer: bool, strict: bool) -> bool:

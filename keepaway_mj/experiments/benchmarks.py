@@ -27,7 +27,7 @@ class BenchmarksConfig(TaskConfig):
   """An evaluation of every registered benchmark policy on the same seeded starts."""
 
   episodes: int = option(500, "episodes per policy", positive=True)
-  out: str = option("results/benchmarks", "the results folder")
+  out: str = option("results/benchmarks", "the results folder", path="folder")
 
 
 def summarize(ends) -> dict:

@@ -13,7 +13,7 @@ import pathlib
 from keepaway_mj import atomic, seeding
 from keepaway_mj.configs import Config, option, seed_option
 from keepaway_mj.decisions.policies import POLICIES
-from keepaway_mj.experiments import benchmarks, learning
+from keepaway_mj.experiments import benchmarks, learning, runs
 
 RUNS = ({"alpha": 1 / 32}, {"alpha": 1 / 16}, {"alpha": 1 / 8}, {"alpha": 1 / 4},
         {"alpha": 1 / 8, "epsilon": 0.01})
@@ -27,11 +27,15 @@ class Figure7Config(Config):
 
   hours: float = option(15.0, "simulated hours per run", positive=True)
   seed: int = seed_option()
-  out: str = option("results/figure7", "the results folder")
+  out: str = option("results/figure7", "the results folder", path="folder")
   processes: int = option(5, "worker processes", positive=True)
   bench_episodes: int = option(500, "episodes per benchmark policy", positive=True)
   greedy_episodes: int = option(300, "greedy episodes of each run's final policy", positive=True)
   window: int = option(500, "episodes in the plotted moving average", positive=True)
+
+  def check(self) -> None:
+    super().check()
+    learning.check_hours(self.hours)
 
   def learn_configs(self) -> dict:
     """Each run's LearnConfig by run name, its seed derived from the run's name."""
@@ -94,22 +98,35 @@ def plot(results: dict, bench: dict, path, window: int) -> None:
 
 
 def run(config: Figure7Config, progress=None) -> dict:
-  """Runs the five learning runs and the benchmarks; writes `config.out`; returns its summary."""
+  """Runs the five learning runs and the benchmarks; writes `config.out`; returns its summary.
+
+  Runs already in the folder are resumed (more hours extend them); the folder is locked
+  while this runs.
+  """
   config.check()
-  out, runs = pathlib.Path(config.out), config.learn_configs()
-  for name, run_config in runs.items():
+  with runs.locked(config.out):
+    return _run(config, progress)
+
+
+def _run(config: Figure7Config, progress) -> dict:
+  out, learn_runs = pathlib.Path(config.out), config.learn_configs()
+  for name, run_config in learn_runs.items():
     run_config.check()
     checkpoint = out / name / "checkpoint.npz"
-    if checkpoint.exists() and learning.config_from_checkpoint(
-        learning.load_checkpoint(checkpoint)) != run_config:
-      raise ValueError(f"{out / name} holds a run with other settings; remove it or choose "
-                       "another --out")
-  task = next(iter(runs.values())).task()
+    if checkpoint.exists():
+      saved = learning.load_checkpoint(checkpoint)
+      try:
+        learning.check_resumable(learning.config_from_checkpoint(saved), int(saved["cycles"]),
+                                 run_config)
+      except ValueError as e:
+        raise ValueError(f"{out / name} holds a run with other settings ({e}); remove it or "
+                         "choose another --out") from None
+  task = next(iter(learn_runs.values())).task()
   with multiprocessing.Manager() as manager:
     queue = manager.Queue()
     with multiprocessing.get_context("fork").Pool(config.processes) as pool:
       learn_jobs = pool.map_async(_learn, [(c, out / name, config.greedy_episodes, queue)
-                                           for name, c in runs.items()])
+                                           for name, c in learn_runs.items()])
       bench_jobs = pool.map_async(_benchmark, [(b, config.bench_episodes, config.seed, task, queue)
                                                for b in BENCHMARKS])
       while not (learn_jobs.ready() and bench_jobs.ready()):
@@ -119,7 +136,7 @@ def run(config: Figure7Config, progress=None) -> dict:
           continue
         if progress is not None and kind == "hours":
           progress.update(amount)
-      learned = dict(zip(runs, learn_jobs.get()))
+      learned = dict(zip(learn_runs, learn_jobs.get()))
       bench = dict(bench_jobs.get())
   for name, r in learned.items():
     r["folder"] = str(out / name)

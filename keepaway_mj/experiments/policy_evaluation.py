@@ -23,6 +23,7 @@ from keepaway_mj.configs import Config, option, seed_option
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.decisions.state_variables import state_variables
+from keepaway_mj.experiments import runs
 from keepaway_mj.experiments.runner import Recorder, Runner
 from keepaway_mj.learning import tilings
 from keepaway_mj.learning.value import ValueFunction
@@ -30,6 +31,10 @@ from keepaway_mj.tasks.vision import VISIONS
 from keepaway_mj.tilecoding import TileCoder
 
 BOOTSTRAP = 1000
+# The smallest training and test sets: below these an error s.d. over tiles and a bootstrap
+# over test episodes mean nothing (an episode has about 13 decision steps).
+MIN_STEPS = 1000
+MIN_TEST_EPISODES = 30
 # Process k numbers its episodes from k × this, so episode numbers stay unique.
 EPISODES_PER_PROCESS = 10 ** 7
 
@@ -38,9 +43,10 @@ EPISODES_PER_PROCESS = 10 ** 7
 class EvalConfig(Config):
   """Every setting of a policy-evaluation run."""
 
-  decision_steps: int = option(1_100_000, "decision steps to record (at least 100)",
+  decision_steps: int = option(1_100_000, f"decision steps to record (at least {2 * MIN_STEPS})",
                                positive=True)
-  test_steps: int = option(100_000, "of those, the last ones held out for testing", positive=True)
+  test_steps: int = option(100_000, f"of those, the last ones held out for testing (at least "
+                           f"{MIN_STEPS}, leaving at least {MIN_STEPS} to train on)", positive=True)
   gamma: float = option(0.9, "discount per cycle of the returns, in (0, 1]")
   seed: int = seed_option()
   vision: str = option("limited", "what the players see (the paper's Section 5: limited)",
@@ -50,14 +56,16 @@ class EvalConfig(Config):
   passes_mc: int = option(3, "Monte Carlo's passes over the training data", positive=True)
   alpha_td: float = option(0.1, "TD(0)'s step size, in (0, 1]")
   passes_td: int = option(3, "TD(0)'s passes over the training data", positive=True)
-  out: str = option("results/policy_eval", "the results folder")
+  out: str = option("results/policy_eval", "the results folder", path="folder")
 
   def check(self) -> None:
     super().check()
-    if self.decision_steps < 100:
-      raise ValueError(f"decision_steps must be an integer >= 100, got {self.decision_steps!r}")
-    if not self.test_steps < self.decision_steps:
-      raise ValueError(f"test_steps must be between 0 and decision_steps, got {self.test_steps!r}")
+    if self.decision_steps < 2 * MIN_STEPS:
+      raise ValueError(f"decision_steps must be at least {2 * MIN_STEPS} ({MIN_STEPS} to train, "
+                       f"{MIN_STEPS} to test), got {self.decision_steps!r}")
+    if not MIN_STEPS <= self.test_steps <= self.decision_steps - MIN_STEPS:
+      raise ValueError(f"test_steps must be at least {MIN_STEPS} and leave at least {MIN_STEPS} "
+                       f"of decision_steps to train on, got {self.test_steps!r}")
     for name in ("gamma", "alpha_mc", "alpha_td"):
       if not 0 < getattr(self, name) <= 1:
         raise ValueError(f"{name} must be in (0, 1], got {getattr(self, name)!r}")
@@ -202,6 +210,11 @@ def analyse(data: dict, config: EvalConfig) -> tuple[dict, list, dict, dict]:
     (summary, table rows, the test set, the test predictions by method "mc" and "td").
   """
   train, test = split(data, config.test_steps)
+  test_episodes = len(np.unique(test["episode"]))
+  if len(train["returns"]) < MIN_STEPS or test_episodes < MIN_TEST_EPISODES:
+    raise ValueError(f"too little data: {len(train['returns'])} training steps (at least "
+                     f"{MIN_STEPS}) and {test_episodes} test episodes (at least "
+                     f"{MIN_TEST_EPISODES}); record more decision steps or test steps")
   constant = float(test["returns"].mean())
   constant_std = rms(test["returns"] - constant)
   rows = [("constant (test mean)", "-", constant_std, 0.0)]
@@ -243,8 +256,16 @@ def analyse(data: dict, config: EvalConfig) -> tuple[dict, list, dict, dict]:
 COLLECTION_KEYS = ("decision_steps", "gamma", "seed", "vision", "processes")
 
 
-def load_dataset(path) -> dict:
-  """A dataset written by `run`, or ValueError saying why it cannot be read."""
+def format_p(p: float) -> str:
+  """A bootstrap p-value as text: "p < 0.001" below what the resamples can resolve."""
+  if p < 1 / BOOTSTRAP:
+    return f"p < {1 / BOOTSTRAP:g}"
+  return f"p = {p:.3f}" if p < 0.01 else f"p = {p:.2f}"
+
+
+def load_dataset(path, width: int | None = None) -> dict:
+  """A dataset written by `run` (`width` state variables each, if given), or ValueError
+  saying why it cannot be read."""
   try:
     with np.load(path, allow_pickle=False) as f:
       data = {k: f[k] for k in ("states", "episode", "cycle", "returns")}
@@ -253,6 +274,9 @@ def load_dataset(path) -> dict:
   n = len(data["returns"])
   if any(len(v) != n for v in data.values()) or data["states"].ndim != 2:
     raise ValueError(f"dataset {path} has arrays of mismatched lengths")
+  if width is not None and data["states"].shape[1] != width:
+    raise ValueError(f"dataset {path} has {data['states'].shape[1]} state variables per step, "
+                     f"3v2 has {width}; delete it to collect again")
   return data
 
 
@@ -261,12 +285,13 @@ def run(config: EvalConfig, progress=None) -> dict:
   and writes dataset.npz, table.csv, summary.json and figure5.png to `config.out`."""
   config.check()
   out = pathlib.Path(config.out)
+  runs.check_folder(out)
   start = time.perf_counter()
   wanted = {k: getattr(config, k) for k in COLLECTION_KEYS}
   previous = out / "collection.json"
   if (out / "dataset.npz").exists() and previous.exists() and json.loads(
       previous.read_text()) == wanted:
-    data = load_dataset(out / "dataset.npz")
+    data = load_dataset(out / "dataset.npz", tilings.preset("2001").n_variables)
     if progress is not None:
       progress.update(len(data["returns"]))
   else:

@@ -16,7 +16,7 @@ class ReplayConfig(TaskConfig):
 
   policy: str = policy_option()
   episodes: int = option(3, "episodes to record", positive=True)
-  rerun: str = option("replay.rrd", "the .rrd file to write")
+  rerun: str = option("replay.rrd", "the .rrd file to write", path="file")
   spawn: bool = option(False, "also open the rerun viewer")
 
 

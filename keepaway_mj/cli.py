@@ -119,7 +119,8 @@ def resumed_config(command: LearnCommand) -> learning.LearnConfig:
   changes = {name: getattr(command, name) for name in given
              if name in {f.name for f in dataclasses.fields(learning.LearnConfig)}}
   config = dataclasses.replace(saved, **changes)
-  config.check()
+  if "learner" not in changes:
+    config.check()          # names a setting the learner does not take (--lam for Q, say)
   learning.check_resumable(saved, 0, config)
   return config
 

@@ -238,7 +238,8 @@ def load(name: str = "keepaway_3v2", **overrides) -> Environment:
     name: one of `TASKS`.
     **overrides: any of keepers, takers, region (m), vision ("full", "limited" or
       "quantised"),
-      noise (bool), seed (int or None), time_limit (s, default unlimited).
+      noise (bool), seed (int or None), time_limit (s, default unlimited; None is
+      unlimited too, as `task.config` and the results' JSON hold it).
 
   Raises:
     ValueError: for an unknown name or override, or a value out of range.
@@ -250,6 +251,8 @@ def load(name: str = "keepaway_3v2", **overrides) -> Environment:
     raise ValueError(f"unknown override(s) {', '.join(map(repr, unknown))}; "
                      f"known: {', '.join(DEFAULTS)}")
   config = {**DEFAULTS, **TASKS[name], **overrides}
+  if config["time_limit"] is None:      # read back from a config.json
+    config["time_limit"] = math.inf
   _check_config(config)
   config["keepers"], config["takers"] = int(config["keepers"]), int(config["takers"])
   config["noise"] = bool(config["noise"])

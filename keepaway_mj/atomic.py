@@ -16,7 +16,15 @@ TMP_SUFFIX = ".tmp"
 
 
 def _umask() -> int:
-  mask = os.umask(0o022)      # the only way to read it is to set it
+  """The process's umask, read without changing it where Linux shows it (threads may write)."""
+  try:
+    with open("/proc/self/status") as f:
+      for line in f:
+        if line.startswith("Umask:"):
+          return int(line.split()[1], 8)
+  except OSError:
+    pass
+  mask = os.umask(0o022)      # elsewhere the only way to read it is to set it
   os.umask(mask)
   return mask
 

@@ -4,6 +4,7 @@
   keepaway-mj figure7 --hours 15
   keepaway-mj learn --hours 15 --alpha 0.125 --out results/learn
   keepaway-mj learn --resume results/learn
+  keepaway-mj learn --resume results/learn --hours 30      # extend it to 30 simulated hours
   keepaway-mj evaluate --checkpoint results/learn --episodes 500 --out results/eval
   keepaway-mj demo --episodes 5
   keepaway-mj benchmarks --episodes 500 --out results/benchmarks
@@ -207,18 +208,22 @@ def _noting(action: type) -> type:
 STORE, STORE_TRUE = _noting(argparse._StoreAction), _noting(argparse._StoreTrueAction)
 
 
-def add_options(parser: argparse.ArgumentParser, config: type) -> None:
-  """One flag per field of the dataclass `config`, with its type, default, choices and help."""
+def add_options(parser: argparse.ArgumentParser, config: type, note_given: bool = False) -> None:
+  """One flag per field of the dataclass `config`, with its type, default, choices and help.
+
+  With `note_given`, the parsed namespace's `GIVEN` lists the fields whose flags were given.
+  """
+  store, store_true = (STORE, STORE_TRUE) if note_given else ("store", "store_true")
   for f in dataclasses.fields(config):
     flag, help_text = "--" + f.name.replace("_", "-"), field_help(config, f)
     kind = next((t for t in typing.get_args(f.type) if t is not type(None)), f.type)
     if kind is bool:
-      parser.add_argument(flag, dest=f.name, action=STORE_TRUE, help=help_text)
+      parser.add_argument(flag, dest=f.name, action=store_true, help=help_text)
       continue
     required = f.default is dataclasses.MISSING
     parser.add_argument(flag, dest=f.name, type=kind, choices=f.metadata["choices"],
                         metavar=f.metadata["metavar"], required=required, help=help_text,
-                        action=STORE, **({} if required else {"default": f.default}))
+                        action=store, **({} if required else {"default": f.default}))
 
 
 def parser() -> argparse.ArgumentParser:
@@ -227,7 +232,7 @@ def parser() -> argparse.ArgumentParser:
   sub = p.add_subparsers(dest="experiment", metavar="COMMAND")
   for name in EXPERIMENTS:
     s = sub.add_parser(name, help=EXPERIMENTS.label(name), description=EXPERIMENTS.label(name))
-    add_options(s, config_class(EXPERIMENTS[name]))
+    add_options(s, config_class(EXPERIMENTS[name]), note_given=True)
   return p
 
 

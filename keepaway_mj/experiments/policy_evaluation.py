@@ -23,7 +23,6 @@ from keepaway_mj.configs import Config, option, seed_option
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.decisions.state_variables import state_variables
-from keepaway_mj.experiments import runs
 from keepaway_mj.experiments.runner import Recorder, Runner
 from keepaway_mj.learning import tilings
 from keepaway_mj.learning.value import ValueFunction
@@ -285,7 +284,6 @@ def run(config: EvalConfig, progress=None) -> dict:
   and writes dataset.npz, table.csv, summary.json and figure5.png to `config.out`."""
   config.check()
   out = pathlib.Path(config.out)
-  runs.check_folder(out)
   start = time.perf_counter()
   wanted = {k: getattr(config, k) for k in COLLECTION_KEYS}
   previous = out / "collection.json"

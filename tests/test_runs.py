@@ -201,6 +201,14 @@ def test_a_second_run_into_the_same_folder_refuses(tmp_path):
   assert json.loads((out / "config.json").read_text())["seed"] == 4
 
 
+def test_figure7_refuses_a_folder_in_use(tmp_path):
+  from keepaway_mj.experiments import figure7, runs
+  with runs.locked(tmp_path):          # another process's lock, as far as flock can tell
+    with pytest.raises(ValueError, match="in use by another run"):
+      figure7.run(figure7.Figure7Config(hours=0.01, bench_episodes=5, out=str(tmp_path)))
+  assert not (tmp_path / "summary.json").exists()
+
+
 # 10. A checkpoint knows its run and its curve.
 
 def test_resume_refuses_another_runs_checkpoint(reference, tmp_path):
@@ -283,6 +291,18 @@ def test_a_damaged_checkpoint_is_a_clear_error(reference, tmp_path, damage):
     learning.run(None, folder, resume=True)
   with pytest.raises(ValueError, match="checkpoint|run config"):
     learning.evaluate(folder, 1, 0)
+
+
+def test_an_older_checkpoint_is_evaluated_but_not_resumed(reference, tmp_path):
+  def version_2(arrays):
+    for key in ("run_id", "curve_sha256"):
+      arrays.pop(key)
+    arrays["version"] = np.array(2)
+
+  folder = damaged(reference, tmp_path / "run", version_2)
+  assert learning.evaluate(folder, 2, 0)["episodes"] == 2
+  with pytest.raises(ValueError, match="older keepaway-mj.*not resumed"):
+    learning.run(None, folder, resume=True)
 
 
 def test_a_damaged_checkpoint_gives_no_traceback_on_the_command_line(reference, tmp_path):

@@ -120,16 +120,20 @@ def test_sigkills_at_random_moments_never_spoil_the_run(reference, tmp_path):
   length_s = time.monotonic() - began
   assert curve_text(out) == curve_text(reference)
   shutil.rmtree(out)
-  rng, killed = random.Random(10), 0
+  rng, killed, episodes = random.Random(10), 0, len(curve_text(reference).splitlines()) - 1
   for _ in range(10):
+    # A resumed run has only the rest to play: the kill falls within that.
+    done = len(curve_text(out).splitlines()) - 1 if (out / "curve.csv").exists() else 0
     p = start()
-    time.sleep(rng.uniform(0, length_s))
+    time.sleep(rng.uniform(0, length_s * max(1 - done / episodes, 0.2)))
     p.kill()
     code = p.wait(timeout=60)
     p.stdout.close()
     p.stderr.close()
     killed += code == -signal.SIGKILL
-  assert killed >= 5         # most kills fell inside a run (else the test tests nothing)
+    if code == 0:            # it finished before the kill: start another run
+      shutil.rmtree(out)
+  assert killed >= 7         # most kills fell inside a run (else the test tests nothing)
   p = start()
   assert p.wait(timeout=300) == 0, p.communicate()
   assert curve_text(out) == curve_text(reference)
@@ -321,10 +325,10 @@ def test_runs_too_short_for_one_cycle_are_refused_before_making_a_folder(tmp_pat
   assert not (tmp_path / "o").exists()
 
 
-def bad_paths(tmp_path):
-  a_file = tmp_path / "a_file"
-  a_file.write_text("x")
-  return a_file
+def a_file(tmp_path) -> pathlib.Path:
+  path = tmp_path / "a_file"
+  path.write_text("x")
+  return path
 
 
 # Each command with a bad path, and enough work that doing it first would time the test out.
@@ -343,7 +347,7 @@ def bad_paths(tmp_path):
     ["replay", "--episodes", "100000", "--rerun", "{tmp}/missing/replay.rrd"],
 ])
 def test_bad_paths_are_refused_before_any_work(reference, tmp_path, command):
-  names = dict(file=bad_paths(tmp_path), tmp=tmp_path, run=reference)
+  names = dict(file=a_file(tmp_path), tmp=tmp_path, run=reference)
   run = train(*[c.format(**names) for c in command], timeout=120)
   assert run.returncode == 2, run.stderr
   assert "Traceback" not in run.stderr

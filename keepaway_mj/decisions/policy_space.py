@@ -1,4 +1,4 @@
-"""The policy space of Figure 2, applied to every forward every cycle, and the takers' play.
+"""The policy space of Figure 2, applied to every forward every cycle, beside the takers' strategy.
 
 For a forward:
   a teammate has the ball or can reach it sooner  -> GetOpen
@@ -27,7 +27,8 @@ from keepaway_mj.skills.holdball import hold_ball
 from keepaway_mj.skills.look import align_neck, neck_toward, search_ball
 from keepaway_mj.skills.movement import NONE
 from keepaway_mj.skills.passball import pass_ball
-from keepaway_mj.skills.taker import nearest, taker_command
+from keepaway_mj.skills import taker
+from keepaway_mj.skills.taker import nearest
 
 
 @njit(cache=True)
@@ -100,13 +101,14 @@ def _opponent_within(pos, x, y, first, distance):
 
 
 @njit(cache=True)
-def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, passing_to, bundle,
-               belief_pos, belief_vel, confidence, kicked, modes, rows, states, teammates):
+def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, takers_strategy, passing_to,
+               bundle, belief_pos, belief_vel, confidence, kicked, modes, rows, states, teammates):
   """Every player's beliefs, command and skill for one cycle, each from its own observation.
 
-  For each forward at a decision step it also fills its state variables and its
-  teammates from nearest to farthest.  Returns how many forwards must decide.  One
-  kernel for the whole team, since each numba call costs about a microsecond.
+  The takers play strategy number `takers_strategy` of `taker.TAKERS`.  For each
+  forward at a decision step it also fills its state variables and its teammates from
+  nearest to farthest.  Returns how many forwards must decide.  One kernel for the
+  whole team, since each numba call costs about a microsecond.
   """
   c = bundle[0]
   worldmodel.update(visible, obs_pos, obs_vel, age, kicked, c, belief_pos, belief_vel, confidence)
@@ -122,8 +124,8 @@ def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, passing_t
         states[i], teammates[i] = state_variables(pos, me, keepers)
         deciding += 1
     else:
-      modes[i] = taker_command(me, pos, vel, confidence[i, 0], heading[i], neck[i], keepers, c,
-                               rows[i])
+      modes[i] = taker.play(takers_strategy, me, pos, vel, confidence[i, 0], heading[i], neck[i],
+                            keepers, c, rows[i])
   return deciding
 
 
@@ -173,16 +175,21 @@ class Decision(NamedTuple):
 
 
 class Team:
-  """All players: keepers in the Figure-2 policy space with a decision policy, and the takers.
+  """Both sides: the forwards (keepers) in the policy space of Figure 2 with a decision
+  policy, and the defenders (takers) played by a registered strategy.
 
   Args:
     keepers, takers, region: the task's sizes.
     policy: a `DecisionPolicy`, asked at every decision step (None: the caller decides,
       as the gymnasium adapter does).
+    takers_strategy: a name in `keepaway_mj.skills.taker.TAKERS`.
   """
 
-  def __init__(self, keepers: int, takers: int, region: float, policy):
+  def __init__(self, keepers: int, takers: int, region: float, policy,
+               takers_strategy: str = taker.DEFAULT):
     self.keepers, self.takers, self.policy = keepers, takers, policy
+    self.takers_strategy = takers_strategy
+    self._takers = taker.number(takers_strategy)
     players = keepers + takers
     self.c = constants.make(region)
     self.world = worldmodel.WorldModel(players)
@@ -209,7 +216,8 @@ class Team:
     self._heading, self._neck = observation["self_heading"], observation["self_neck"]
     deciding = team_cycle(
         observation["visible"], observation["position"], observation["velocity"],
-        observation["age"], self._heading, self._neck, self.keepers, self.passing_to, self.c,
+        observation["age"], self._heading, self._neck, self.keepers, self._takers,
+        self.passing_to, self.c,
         world.position, world.velocity, world.confidence, world.kicked, self.modes, self.rows,
         self.states, self.teammates)
     if not deciding:

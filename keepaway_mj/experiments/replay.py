@@ -17,7 +17,7 @@ class ReplayConfig(TaskConfig):
 
   policy: str = policy_option()
   episodes: int = option(3, "episodes to record", positive=True)
-  rerun: str = option("replay.rrd", "the .rrd file to write")
+  rerun: str = option("replay.rrd", "the .rrd file to write", path="file")
   spawn: bool = option(False, "also open the rerun viewer")
   video: str | None = option(None, "also write the episodes as a video, a frame a cycle from "
                              "the overhead camera: .gif, or .mp4 with the video extra; needs "

@@ -23,11 +23,56 @@ discounted.
 """
 
 import numpy as np
+from numba import njit
 
 from keepaway_mj.learning.base import LEARNERS, TileLearner
-
+from keepaway_mj.tilecoding import update, values
 
 COUNTERS = ("cycles", "paper")
+
+
+@njit(cache=True)
+def _update_rl(weights, tiles, action, reward, counter, powers, step_size, next_q):
+  """UpdateRL(reward) of one forward's (action, tiles); `next_q` empty at the end.  Returns δ."""
+  target = reward * powers[counter - 1]
+  if next_q.shape[0] > 0:
+    target += powers[counter] * next_q.max()
+  td_error = target - values(weights, tiles)[action]
+  update(weights[action], tiles, step_size * td_error)
+  return td_error
+
+
+@njit(cache=True)
+def _owed_updates(weights, tiles, forward, cycle, paper, powers, step_size, pending, counter,
+                  last_action, last_tiles, last_cycle, updated, td_errors):
+  """Every update owed when `forward` decides at `tiles`, UpdateRL(0), or with forward −1
+  when the episode ends, UpdateRL(−1); then every other forward's counter stops.
+
+  Marks in `updated` who was updated, with δ in `td_errors`, and returns 0; or, changing
+  nothing, returns how many `powers` (γ^0, γ^1, ...) it needs if it has fewer.
+  """
+  need = 0
+  for f in range(weights.shape[0]):
+    n = counter[f] if paper else cycle - last_cycle[f]
+    if pending[f] and n >= powers.shape[0]:
+      need = max(need, n + 1)
+  if need > 0:
+    return need
+  end = forward < 0
+  for f in range(weights.shape[0]):
+    updated[f] = False
+    n = counter[f] if paper else cycle - last_cycle[f]
+    if pending[f] and n > 0:
+      # The forward's own next decision, the ball reaching another forward, or the end.
+      next_q = np.empty(0) if end else values(weights[f], tiles)
+      td_errors[f] = _update_rl(weights[f], last_tiles[f], last_action[f], -1.0 if end else 0.0,
+                                n, powers, step_size, next_q)
+      updated[f] = True
+      pending[f] = False
+    if f != forward:
+      pending[f] = False
+      counter[f] = -1
+  return 0
 
 
 @LEARNERS.add("q", label="Q-learning (the paper's)")
@@ -44,38 +89,39 @@ class QLearner(TileLearner):
     self.counter = np.full(keepers, -1, np.int64)     # the paper's counter
     self.td_errors = []      # kept only when `trace` is set, for tests and inspection
     self.trace = False
+    self._updated, self._td = np.zeros(keepers, bool), np.zeros(keepers)
+    self._no_tiles = np.empty(0, np.int64)
+    self._powers = self._discounts(1024)
 
   def on_cycle(self, forward_has_ball: bool) -> None:
     """The paper's counter grows in every cycle in which no forward can kick the ball."""
     if not forward_has_ball:
       self.counter[self.counter >= 0] += 1
 
-  def _counter(self, forward: int, cycle: int) -> int:
-    if self.counter_kind == "paper":
-      return int(self.counter[forward])
-    return cycle - self.last_cycle[forward]
+  def _discounts(self, n: int) -> np.ndarray:
+    """γ^0 .. γ^(n−1), each as this learner has always computed it.
 
-  def _update_rl(self, forward: int, reward: float, cycle: int, next_q=None) -> None:
-    counter = self._counter(forward, cycle)
-    target = reward * self.gamma ** (counter - 1)
-    if next_q is not None:
-      target += self.gamma ** counter * next_q.max()
-    td_error = target - self.q(forward, self.last_tiles[forward])[self.last_action[forward]]
+    The cycle counter is a numpy integer, so its γ^k is numpy's power, which (with
+    AVX-512) can differ in the last bit from Python's, which the paper's int counter gets.
+    """
+    if self.counter_kind == "paper":
+      return np.array([self.gamma ** k for k in range(n)])
+    return np.array([self.gamma ** np.int64(k) for k in range(n)])
+
+  def _settle(self, tiles, forward: int, cycle: int) -> None:
+    """The updates owed (see `_owed_updates`), recorded in `td_errors` when tracing."""
+    while need := _owed_updates(self.weights, tiles, forward, cycle, self.counter_kind == "paper",
+                                self._powers, self.step_size, self.pending, self.counter,
+                                self.last_action, self.last_tiles, self.last_cycle, self._updated,
+                                self._td):
+      self._powers = self._discounts(max(need, 2 * len(self._powers)))
     if self.trace:
-      self.td_errors.append((forward, float(td_error)))
-    self.adjust(forward, td_error)
-    self.pending[forward] = False
+      self.td_errors += [(int(f), float(self._td[f])) for f in np.flatnonzero(self._updated)]
 
   def decide(self, state, forward, cycle):
     tiles = self.coder.tiles(state)
     if self.learn:
-      for f in range(self.keepers):
-        if self.pending[f] and self._counter(f, cycle) > 0:
-          # The forward's own next decision, or the ball reaching another forward.
-          self._update_rl(f, 0.0, cycle, self.q(f, tiles))
-        if f != forward:
-          self.pending[f] = False
-          self.counter[f] = -1
+      self._settle(tiles, forward, cycle)
     action = self.choose(self.q(forward, tiles))
     self.remember(forward, action, tiles, cycle)
     self.counter[forward] = 0
@@ -83,8 +129,4 @@ class QLearner(TileLearner):
 
   def end_episode(self, cycle):
     if self.learn:
-      for f in range(self.keepers):
-        if self.pending[f] and self._counter(f, cycle) > 0:
-          self._update_rl(f, -1.0, cycle)
-      self.pending[:] = False
-      self.counter[:] = -1
+      self._settle(self._no_tiles, -1, cycle)

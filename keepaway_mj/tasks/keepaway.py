@@ -24,6 +24,7 @@ from keepaway_mj.tasks.vision import VISIONS, observation_spec
 
 ACTION_FIELDS = ("command", "power", "direction", "neck")
 _NO_NOISE = np.empty(0)
+_INT, _FLOAT = np.dtype(np.int64), np.dtype(np.float64)
 
 DEFAULTS = dict(keepers=3, takers=2, region=params.COACH.region, vision="full",
                 noise=True, seed=None, time_limit=math.inf)
@@ -43,6 +44,16 @@ def _first_bad(a, low, high):
     if not low <= a[i] <= high:
       return i
   return -1
+
+
+@njit(cache=True)
+def _all_valid(command, power, direction, neck):
+  """Whether every command is 0–3 and every other entry in [-1, 1] (so not NaN)."""
+  for i in range(command.shape[0]):
+    if not (0 <= command[i] <= 3 and -1.0 <= power[i] <= 1.0 and -1.0 <= direction[i] <= 1.0
+            and -1.0 <= neck[i] <= 1.0):
+      return False
+  return True
 
 
 class Keepaway(control.Task):
@@ -105,6 +116,16 @@ class Keepaway(control.Task):
 
     The error names the player and the field; nothing is changed before the check.
     """
+    if type(action) is dict and len(action) == 4:
+      # The usual case, checked in one kernel call: exact dtypes and shapes, all in range.
+      # Anything else, valid or not, takes the full check below, which names the fault.
+      c, p = action.get("command"), action.get("power")
+      d, n = action.get("direction"), action.get("neck")
+      if (type(c) is np.ndarray and type(p) is np.ndarray and type(d) is np.ndarray
+          and type(n) is np.ndarray and c.dtype is _INT and p.dtype is _FLOAT
+          and d.dtype is _FLOAT and n.dtype is _FLOAT and c.shape == p.shape == d.shape
+          == n.shape == (self.players,) and _all_valid(c, p, d, n)):
+        return [c, p, d, n]
     if not isinstance(action, Mapping):
       raise ValueError(f"an action must be a dict with keys {list(ACTION_FIELDS)}, one (players,) "
                        f"array each; got {type(action).__name__}")

@@ -33,6 +33,15 @@ def _read_state(qpos, qvel, xy_qpos, xy_dof, heading_qpos, neck_qpos, decay, cyc
     neck[i] = qpos[neck_qpos[i]]
 
 
+@njit(cache=True)
+def _warned(warnings):
+  """Whether any of MuJoCo's warning counters is set (a third of `ndarray.any`'s cost)."""
+  for i in range(warnings.shape[0]):
+    if warnings[i]:
+      return True
+  return False
+
+
 class Physics(engine.Physics):
   """MuJoCo physics for the keepaway field, with index arrays cached once."""
 
@@ -57,6 +66,8 @@ class Physics(engine.Physics):
                                                      for p in self.player_names])]
     self._neck_qpos = model.jnt_qposadr[np.array([joint(f"{p}_neck") for p in self.player_names])]
     self._mj_model, self._mj_data = model, self.data.ptr
+    # Views of MjData's buffers, which live as long as the data: no lookup per cycle.
+    self._qpos, self._qvel = self._mj_data.qpos, self._mj_data.qvel
     self._state = (np.zeros((self.players + 1, 2)), np.zeros((self.players + 1, 2)),
                    np.zeros(self.players), np.zeros(self.players))
     self._cycle_s = params.TIMING.cycle_s
@@ -81,12 +92,12 @@ class Physics(engine.Physics):
     Like dm_control's, it raises PhysicsError once MuJoCo has warned (warnings count
     from the last reset), but with one array test instead of three.
     """
-    d = self._mj_data
+    model, data = self._mj_model, self._mj_data
     for _ in range(nstep):
-      mujoco.mj_step(self._mj_model, d)
-      self.collisions = actuation.collide(d.qpos, d.qvel, self._xy_qpos, self._xy_dof,
+      mujoco.mj_step(model, data)
+      self.collisions = actuation.collide(self._qpos, self._qvel, self._xy_qpos, self._xy_dof,
                                           self.constants)
-    if self._warnings.any():
+    if _warned(self._warnings):
       names = [w for w, n in zip(mujoco.mjtWarning.__members__, self._warnings) if n]
       message = f"MuJoCo warned: {', '.join(names)}"
       if self._warnings_cause_exception:
@@ -96,8 +107,7 @@ class Physics(engine.Physics):
   def state(self):
     """(positions, velocities, headings, necks) as `positions()` etc. give them, in buffers
     reused by the next call: the per-cycle path reads the state once, cheaply."""
-    d = self._mj_data
-    _read_state(d.qpos, d.qvel, self._xy_qpos, self._xy_dof, self._heading_qpos,
+    _read_state(self._qpos, self._qvel, self._xy_qpos, self._xy_dof, self._heading_qpos,
                 self._neck_qpos, self._decay, self._cycle_s, *self._state)
     return self._state
 
@@ -135,7 +145,6 @@ class Physics(engine.Physics):
 
   def apply_commands(self, command, power, direction, neck, noise) -> None:
     """Applies one cycle's checked commands (see `actuation.apply_commands`)."""
-    d = self._mj_data
-    actuation.apply_commands(command, power, direction, neck, d.qpos, d.qvel, self._xy_qpos,
-                             self._xy_dof, self._heading_qpos, self._neck_qpos, noise,
-                             self.constants)
+    actuation.apply_commands(command, power, direction, neck, self._qpos, self._qvel,
+                             self._xy_qpos, self._xy_dof, self._heading_qpos, self._neck_qpos,
+                             noise, self.constants)

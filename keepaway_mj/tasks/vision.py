@@ -117,14 +117,13 @@ class _Vision:
 
 
 @njit(cache=True)
-def _everyone_sees(pos, vel, agents):
-  """Every agent's copy of the true positions and velocities."""
-  position = np.empty((agents,) + pos.shape)
-  velocity = np.empty((agents,) + vel.shape)
-  for i in range(agents):
+def _everyone_sees(pos, vel, position, velocity, visible, age):
+  """Fills every agent's view with the true positions and velocities, all seen now."""
+  for i in range(position.shape[0]):
     position[i] = pos
     velocity[i] = vel
-  return position, velocity
+    visible[i] = True
+    age[i] = 0.0
 
 
 class FullVision(_Vision):
@@ -136,10 +135,12 @@ class FullVision(_Vision):
 
   def observe(self, cycle, pos, vel, heading, neck):
     del cycle
+    # Fresh arrays every cycle (a caller may keep an observation), filled in one call.
     n = self.agents
-    position, velocity = _everyone_sees(pos, vel, n)
-    return self._observation(position, velocity, np.ones((n, n + 1), np.bool_),
-                             np.zeros((n, n + 1)), pos, vel, heading, neck)
+    position, velocity = np.empty((n, n + 1, 2)), np.empty((n, n + 1, 2))
+    visible, age = np.empty((n, n + 1), np.bool_), np.empty((n, n + 1))
+    _everyone_sees(pos, vel, position, velocity, visible, age)
+    return self._observation(position, velocity, visible, age, pos, vel, heading, neck)
 
 
 class LimitedVision(_Vision):

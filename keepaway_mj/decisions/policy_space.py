@@ -101,12 +101,14 @@ def _opponent_within(pos, x, y, first, distance):
 
 @njit(cache=True)
 def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, passing_to, bundle,
-               belief_pos, belief_vel, confidence, kicked, modes, rows, states, teammates):
+               belief_pos, belief_vel, confidence, kicked, modes, rows, states, teammates,
+               command, power, direction, neck_out):
   """Every player's beliefs, command and skill for one cycle, each from its own observation.
 
   For each forward at a decision step it also fills its state variables and its
-  teammates from nearest to farthest.  Returns how many forwards must decide.  One
-  kernel for the whole team, since each numba call costs about a microsecond.
+  teammates from nearest to farthest.  Every command goes into the action arrays
+  (`send_row`); a decision replaces its forward's.  Returns how many forwards must
+  decide.  One kernel for the whole team, since each numba call costs about a microsecond.
   """
   c = bundle[0]
   worldmodel.update(visible, obs_pos, obs_vel, age, kicked, c, belief_pos, belief_vel, confidence)
@@ -124,14 +126,17 @@ def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, passing_t
     else:
       modes[i] = taker_command(me, pos, vel, confidence[i, 0], heading[i], neck[i], keepers, c,
                                rows[i])
+    send_row(i, rows, belief_pos, heading, c, kicked, command, power, direction, neck_out)
   return deciding
 
 
 @njit(cache=True)
-def possession_command(me, action, teammates, pos, vel, heading, neck, keepers, passing_to,
-                       bundle, out):
-  """Carries out a decision: Hold (0) or Pass(k) to teammates[k − 1]; returns the skill."""
+def possession_command(i, action, teammates, belief_pos, belief_vel, heading, neck, keepers,
+                       passing_to, bundle, rows, kicked, command, power, direction, neck_out):
+  """Carries out forward i's decision, Hold (0) or Pass(k) to teammates[i, k − 1], into its
+  command row and the action arrays; returns the skill."""
   c = bundle[0]
+  me, pos, vel, out = i + 1, belief_pos[i], belief_vel[i], rows[i]
   bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
   speed = math.sqrt(mvx * mvx + mvy * mvy)
@@ -139,28 +144,27 @@ def possession_command(me, action, teammates, pos, vel, heading, neck, keepers, 
     # Shield from the opponent nearest the holder: the one nearest the ball swaps
     # from cycle to cycle as the held ball moves about, and the ball would follow.
     opp = nearest(pos, mx, my, keepers + 1, pos.shape[0], -1)
-    hold_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1],
+    hold_ball(mx, my, mvx, mvy, heading[i], bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1],
               c.hold_distance, c, out)
     skill = HOLD
   else:
-    to = teammates[action - 1]
-    passing_to[me - 1] = to
+    to = teammates[i, action - 1]
+    passing_to[i] = to
     pressed = _opponent_within(pos, mx, my, keepers + 1, c.pass_pressed_range)
-    pass_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[to, 0], pos[to, 1], pressed, c,
-              out)
+    pass_ball(mx, my, mvx, mvy, heading[i], bx, by, bvx, bvy, pos[to, 0], pos[to, 1], pressed,
+              c, out)
     skill = PASS
-  neck_toward(heading, neck, speed, math.atan2(by - my, bx - mx), c, out)
+  neck_toward(heading[i], neck[i], speed, math.atan2(by - my, bx - mx), c, out)
+  send_row(i, rows, belief_pos, heading, c, kicked, command, power, direction, neck_out)
   return skill
 
 
 @njit(cache=True)
-def send(rows, belief_pos, heading, bundle, kicked, command, power, direction, neck):
-  """Copies the command rows into the action arrays and remembers each player's own kick."""
-  c = bundle[0]
-  for i in range(rows.shape[0]):
-    worldmodel.own_kick(i + 1, belief_pos[i], heading[i], rows[i], c, kicked[i])
-    command[i] = int(rows[i, 0])
-    power[i], direction[i], neck[i] = rows[i, 1], rows[i, 2], rows[i, 3]
+def send_row(i, rows, belief_pos, heading, c, kicked, command, power, direction, neck):
+  """Copies player i's command row into the action arrays and remembers its own kick."""
+  worldmodel.own_kick(i + 1, belief_pos[i], heading[i], rows[i], c, kicked[i])
+  command[i] = int(rows[i, 0])
+  power[i], direction[i], neck[i] = rows[i, 1], rows[i, 2], rows[i, 3]
 
 
 class Decision(NamedTuple):
@@ -205,13 +209,13 @@ class Team:
     Their state variables are in `states[i]`; each needs `carry_out(i, action)`, and
     then `send()` gives the action for `env.step`.
     """
-    world = self.world
+    world, a = self.world, self.action
     self._heading, self._neck = observation["self_heading"], observation["self_neck"]
     deciding = team_cycle(
         observation["visible"], observation["position"], observation["velocity"],
         observation["age"], self._heading, self._neck, self.keepers, self.passing_to, self.c,
         world.position, world.velocity, world.confidence, world.kicked, self.modes, self.rows,
-        self.states, self.teammates)
+        self.states, self.teammates, a["command"], a["power"], a["direction"], a["neck"])
     if not deciding:
       return []
     return [i for i in range(self.keepers) if self.modes[i] == DECIDE]
@@ -227,14 +231,12 @@ class Team:
         0 <= action < self.keepers):
       raise ValueError(f"a decision must be an integer action 0 (hold) .. {self.keepers - 1} "
                        f"(pass to the k-th nearest teammate), got {action!r}")
-    world = self.world
-    self.modes[i] = possession_command(i + 1, int(action), self.teammates[i], world.position[i],
-                                       world.velocity[i], self._heading[i], self._neck[i],
-                                       self.keepers, self.passing_to, self.c, self.rows[i])
+    world, a = self.world, self.action
+    self.modes[i] = possession_command(i, int(action), self.teammates, world.position,
+                                       world.velocity, self._heading, self._neck, self.keepers,
+                                       self.passing_to, self.c, self.rows, world.kicked,
+                                       a["command"], a["power"], a["direction"], a["neck"])
 
   def send(self) -> dict:
     """This cycle's action for `env.step`, once every decision is carried out."""
-    a = self.action
-    send(self.rows, self.world.position, self._heading, self.c, self.world.kicked, a["command"],
-         a["power"], a["direction"], a["neck"])
-    return a
+    return self.action

@@ -11,6 +11,7 @@ import inspect
 import json
 
 import numpy as np
+from numba import njit
 
 from keepaway_mj.decisions.policies import DecisionPolicy
 from keepaway_mj.registry import Registry
@@ -19,6 +20,21 @@ from keepaway_mj.tilecoding import update, values
 LEARNERS = Registry("learner")
 # Settings a learner may take; each learner's constructor holds its own defaults for them.
 OPTIONS = ("alpha", "gamma", "epsilon", "lam", "counter")
+
+
+@njit(cache=True)
+def greedy(q):
+  """(the first action of highest value, how many share that value); 0 of them if q has NaN."""
+  best, ties = 0, 1
+  for a in range(1, q.shape[0]):
+    if q[a] > q[best]:
+      best, ties = a, 1
+    elif q[a] == q[best]:
+      ties += 1
+  for a in range(q.shape[0]):
+    if np.isnan(q[a]):
+      return best, 0
+  return best, ties
 
 
 def defaults(learner_class) -> dict:
@@ -57,8 +73,10 @@ class TileLearner(DecisionPolicy):
     """ε-greedy over q; ties (all of them, at first) broken at random."""
     if self.learn and self.epsilon > 0 and self.random.random() < self.epsilon:
       return int(self.random.integers(len(q)))
-    best = np.flatnonzero(q == q.max())
-    return int(best[0] if len(best) == 1 else self.random.choice(best))
+    best, ties = greedy(q)
+    if ties == 1:
+      return best
+    return int(self.random.choice(np.flatnonzero(q == q.max())))
 
   def remember(self, forward: int, action: int, tiles, cycle: int) -> None:
     """Counts the decision and, when learning, records it for the update it will be owed."""

@@ -44,12 +44,13 @@ def _update_rl(weights, tiles, action, reward, counter, powers, step_size, next_
 
 @njit(cache=True)
 def _owed_updates(weights, tiles, forward, cycle, paper, powers, step_size, pending, counter,
-                  last_action, last_tiles, last_cycle, updated, td_errors):
+                  last_action, last_tiles, last_cycle, updated, td_errors, q_out):
   """Every update owed when `forward` decides at `tiles`, UpdateRL(0), or with forward −1
   when the episode ends, UpdateRL(−1); then every other forward's counter stops.
 
   Marks in `updated` who was updated, with δ in `td_errors`, and returns 0; or, changing
-  nothing, returns how many `powers` (γ^0, γ^1, ...) it needs if it has fewer.
+  nothing, returns how many `powers` (γ^0, γ^1, ...) it needs if it has fewer.  Then
+  `q_out` holds the deciding forward's action values at `tiles`, after its update.
   """
   need = 0
   for f in range(weights.shape[0]):
@@ -72,6 +73,8 @@ def _owed_updates(weights, tiles, forward, cycle, paper, powers, step_size, pend
     if f != forward:
       pending[f] = False
       counter[f] = -1
+  if not end:
+    q_out[:] = values(weights[forward], tiles)
   return 0
 
 
@@ -85,6 +88,7 @@ class QLearner(TileLearner):
     if counter not in COUNTERS:
       raise ValueError(f"counter must be one of {COUNTERS}, got {counter!r}")
     self.counter_kind = counter
+    self._paper = counter == "paper"
     self.wants_cycles = counter == "paper"
     self.counter = np.full(keepers, -1, np.int64)     # the paper's counter
     self.td_errors = []      # kept only when `trace` is set, for tests and inspection
@@ -104,25 +108,26 @@ class QLearner(TileLearner):
     The cycle counter is a numpy integer, so its γ^k is numpy's power, which (with
     AVX-512) can differ in the last bit from Python's, which the paper's int counter gets.
     """
-    if self.counter_kind == "paper":
+    if self._paper:
       return np.array([self.gamma ** k for k in range(n)])
     return np.array([self.gamma ** np.int64(k) for k in range(n)])
 
-  def _settle(self, tiles, forward: int, cycle: int) -> None:
-    """The updates owed (see `_owed_updates`), recorded in `td_errors` when tracing."""
-    while need := _owed_updates(self.weights, tiles, forward, cycle, self.counter_kind == "paper",
-                                self._powers, self.step_size, self.pending, self.counter,
-                                self.last_action, self.last_tiles, self.last_cycle, self._updated,
-                                self._td):
+  def _settle(self, tiles, forward: int, cycle: int) -> np.ndarray:
+    """The updates owed (see `_owed_updates`), recorded in `td_errors` when tracing; returns
+    the deciding forward's action values, after them."""
+    q = np.empty(self.keepers)
+    while need := _owed_updates(self.weights, tiles, forward, cycle, self._paper, self._powers,
+                                self.step_size, self.pending, self.counter, self.last_action,
+                                self.last_tiles, self.last_cycle, self._updated, self._td, q):
       self._powers = self._discounts(max(need, 2 * len(self._powers)))
     if self.trace:
       self.td_errors += [(int(f), float(self._td[f])) for f in np.flatnonzero(self._updated)]
+    return q
 
   def decide(self, state, forward, cycle):
     tiles = self.coder.tiles(state)
-    if self.learn:
-      self._settle(tiles, forward, cycle)
-    action = self.choose(self.q(forward, tiles))
+    q = self._settle(tiles, forward, cycle) if self.learn else self.q(forward, tiles)
+    action = self.choose(q)
     self.remember(forward, action, tiles, cycle)
     self.counter[forward] = 0
     return action

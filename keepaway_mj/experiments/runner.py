@@ -81,9 +81,10 @@ class Runner:
         state = team.states[forward].copy()
         action = yield forward, state, task.cycle
         team.carry_out(forward, action)
-        decision = Decision(forward, state, int(action), task.cycle)
-        for r in self._on_decision:
-          r.on_decision(self, decision)
+        if self._on_decision:
+          decision = Decision(forward, state, int(action), task.cycle)
+          for r in self._on_decision:
+            r.on_decision(self, decision)
       self.step = env.step(team.send())
       self.total_cycles += 1
       for r in self._on_cycle:

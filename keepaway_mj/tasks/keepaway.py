@@ -11,6 +11,7 @@ import math
 import numbers
 from collections.abc import Mapping
 
+import dm_env
 import numpy as np
 from dm_control.rl import control
 from dm_env import specs
@@ -226,10 +227,28 @@ class Environment(control.Environment):
   """`control.Environment` with a per-player reward spec and actions always checked."""
 
   def step(self, action):
+    """`control.Environment.step`, in one call: this runs every cycle."""
+    task, physics = self._task, self._physics
     if self._reset_next_step:
       # The action is ignored on a resetting step, but a malformed one is still an error.
-      self._task.parse_action(action)
-    return super().step(action)
+      task.parse_action(action)
+      return self.reset()
+    task.before_step(action, physics)
+    physics.step(self._n_sub_steps)
+    task.after_step(physics)
+    reward = task.get_reward(physics)
+    observation = task.get_observation(physics)
+    if self._flat_observation:
+      observation = control.flatten_observation(observation)
+    self._step_count += 1
+    if self._step_count >= self._step_limit:
+      discount = 1.0
+    else:
+      discount = task.get_termination(physics)
+    if discount is not None:
+      self._reset_next_step = True
+      return dm_env.TimeStep(dm_env.StepType.LAST, reward, discount, observation)
+    return dm_env.TimeStep(dm_env.StepType.MID, reward, 1.0, observation)
 
   def reward_spec(self):
     return self._task.reward_spec()

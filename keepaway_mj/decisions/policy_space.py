@@ -22,10 +22,10 @@ from keepaway_mj.decisions.state_variables import state_variables
 from keepaway_mj.skills import DECIDE, FIND_BALL, GETOPEN, GOTOBALL, HOLD, PASS
 from keepaway_mj.skills import worldmodel
 from keepaway_mj.skills.getopen import get_open_command
-from keepaway_mj.skills.gotoball import go_to_ball, intercept
+from keepaway_mj.skills.gotoball import intercept
 from keepaway_mj.skills.holdball import hold_ball
 from keepaway_mj.skills.look import align_neck, neck_toward, search_ball
-from keepaway_mj.skills.movement import NONE
+from keepaway_mj.skills.movement import NONE, move_to
 from keepaway_mj.skills.passball import pass_ball
 from keepaway_mj.skills.taker import nearest, taker_command
 
@@ -59,7 +59,7 @@ def keeper_command(me, pos, vel, ball_conf, heading, neck, keepers, passing_to, 
       neck_toward(heading, neck, speed, ball_angle, c, out)
       return PASS
     passing_to[i] = -1
-  my_t, _, _ = intercept(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c)
+  my_t, my_x, my_y = intercept(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c)
   mate_has, sooner = False, False
   lead_t, lead_x, lead_y = math.inf, bx, by
   for j in range(1, keepers + 1):
@@ -86,7 +86,8 @@ def keeper_command(me, pos, vel, ball_conf, heading, neck, keepers, passing_to, 
     get_open_command(me, pos, vel, heading, ox, oy, keepers + 1, c, out)
     neck_toward(heading, neck, speed, math.atan2(-my, -mx), c, out)
     return GETOPEN
-  go_to_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c, out)
+  # GoToBall (`go_to_ball`) toward the interception already found above, not searched again.
+  move_to(mx, my, mvx, mvy, heading, my_x, my_y, True, c, out)
   neck_toward(heading, neck, speed, ball_angle, c, out)
   return GOTOBALL
 

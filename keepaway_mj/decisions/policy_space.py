@@ -59,37 +59,44 @@ def keeper_command(me, pos, vel, ball_conf, heading, neck, keepers, passing_to, 
       neck_toward(heading, neck, speed, ball_angle, c, out)
       return PASS
     passing_to[i] = -1
-  my_t, my_x, my_y = intercept(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c)
-  mate_has, sooner = False, False
-  lead_t, lead_x, lead_y = math.inf, bx, by
+  mate_has = False
   for j in range(1, keepers + 1):
-    if j == me:
-      continue
     d = (pos[j, 0] - bx) ** 2 + (pos[j, 1] - by) ** 2
-    if d <= r2 and (d < my_d or (d == my_d and j < me)):
+    if j != me and d <= r2 and (d < my_d or (d == my_d and j < me)):
       mate_has = True
-    # Only whether a teammate beats me matters, so its search stops at my time.
-    facing = math.atan2(by - pos[j, 1], bx - pos[j, 0])
-    t, x, y = intercept(pos[j, 0], pos[j, 1], vel[j, 0], vel[j, 1], facing, bx, by, bvx, bvy, c,
-                        my_t)
-    if t < my_t or (t == my_t and j < me):
-      sooner = True
-      if t < lead_t:
-        lead_t, lead_x, lead_y = t, x, y
   if my_d <= r2 and not mate_has:
     out[0], out[1], out[2] = NONE, 0.0, 0.0
     neck_toward(heading, neck, speed, ball_angle, c, out)
     return DECIDE
-  if mate_has or sooner:
-    # The expected pass origin: the ball, or where the fastest teammate will take it.
-    ox, oy = (bx, by) if mate_has else (lead_x, lead_y)
-    get_open_command(me, pos, vel, heading, ox, oy, keepers + 1, c, out)
-    neck_toward(heading, neck, speed, math.atan2(-my, -mx), c, out)
-    return GETOPEN
+  if mate_has:
+    # A teammate has the ball: get open for a pass from it.  No interception matters.
+    return _get_open(me, pos, vel, heading, neck, speed, bx, by, keepers, c, out)
+  my_t, my_x, my_y = intercept(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c)
+  lead_t, lead_x, lead_y = math.inf, bx, by
+  for j in range(1, keepers + 1):
+    if j == me:
+      continue
+    # Only whether a teammate beats me matters, so its search stops at my time.
+    facing = math.atan2(by - pos[j, 1], bx - pos[j, 0])
+    t, x, y = intercept(pos[j, 0], pos[j, 1], vel[j, 0], vel[j, 1], facing, bx, by, bvx, bvy, c,
+                        my_t)
+    if (t < my_t or (t == my_t and j < me)) and t < lead_t:
+      lead_t, lead_x, lead_y = t, x, y
+  if lead_t < math.inf:
+    # A teammate gets there sooner: get open for a pass from where it will take the ball.
+    return _get_open(me, pos, vel, heading, neck, speed, lead_x, lead_y, keepers, c, out)
   # GoToBall (`go_to_ball`) toward the interception already found above, not searched again.
   move_to(mx, my, mvx, mvy, heading, my_x, my_y, True, c, out)
   neck_toward(heading, neck, speed, ball_angle, c, out)
   return GOTOBALL
+
+
+@njit(cache=True)
+def _get_open(me, pos, vel, heading, neck, speed, origin_x, origin_y, keepers, c, out):
+  """GetOpen for a pass expected from (origin_x, origin_y), looking toward the centre."""
+  get_open_command(me, pos, vel, heading, origin_x, origin_y, keepers + 1, c, out)
+  neck_toward(heading, neck, speed, math.atan2(-pos[me, 1], -pos[me, 0]), c, out)
+  return GETOPEN
 
 
 @njit(cache=True)

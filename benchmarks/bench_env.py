@@ -1,10 +1,12 @@
 """Speed of the keepaway task's `env.step`, against bare `mj_step` on the same model.
 
-  python benchmarks/bench_env.py [--cycles 20000] [--repeats 3]
+  python benchmarks/bench_env.py [--cycles 20000] [--repeats 3] [--clock process]
 
 Prints cycles per second and the real-time factor (simulated s / wall s), the best
 of `repeats` runs, for idle players and for random valid actions (every player a
 random body command, power, direction and neck turn each cycle) in every vision.
+`--clock process` times with the process's CPU time instead of the wall clock: on a
+loaded machine it counts only the cycles' own work.
 """
 
 import argparse
@@ -18,13 +20,16 @@ from keepaway_mj import params, tasks
 from keepaway_mj.tasks.vision import VISIONS
 
 
-def best_rate(run, cycles: int, repeats: int) -> float:
-  """Best cycles/s of `repeats` calls of run(cycles)."""
+CLOCKS = {"wall": time.perf_counter, "process": time.process_time}
+
+
+def best_rate(run, cycles: int, repeats: int, clock=time.perf_counter) -> float:
+  """Best cycles/s of `repeats` calls of run(cycles), timed by `clock`."""
   best = 0.0
   for _ in range(repeats):
-    start = time.perf_counter()
+    start = clock()
     run(cycles)
-    best = max(best, cycles / (time.perf_counter() - start))
+    best = max(best, cycles / (clock() - start))
   return best
 
 
@@ -68,6 +73,7 @@ def main():
   p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
   p.add_argument("--cycles", type=int, default=20000)
   p.add_argument("--repeats", type=int, default=3)
+  p.add_argument("--clock", choices=CLOCKS, default="wall", help="wall or process (CPU) time")
   args = p.parse_args()
   cases = [("bare mj_step (one Euler step a cycle)", bare_runner())]
   for vision in VISIONS:
@@ -76,7 +82,7 @@ def main():
                     env_runner(vision, actions)))
   print(f"{'what':45s} {'cycles/s':>10s} {'µs/cycle':>9s} {'real-time x':>12s}")
   for name, run in cases:
-    rate = best_rate(run, args.cycles, args.repeats)
+    rate = best_rate(run, args.cycles, args.repeats, CLOCKS[args.clock])
     print(f"{name:45s} {rate:10.0f} {1e6 / rate:9.1f} {rate * params.TIMING.cycle_s:12.0f}")
 
 

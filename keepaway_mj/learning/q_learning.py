@@ -89,7 +89,7 @@ class QLearner(TileLearner):
       raise ValueError(f"counter must be one of {COUNTERS}, got {counter!r}")
     self.counter_kind = counter
     self._paper = counter == "paper"
-    self.wants_cycles = counter == "paper"
+    self.wants_cycles = self._paper
     self.counter = np.full(keepers, -1, np.int64)     # the paper's counter
     self.td_errors = []      # kept only when `trace` is set, for tests and inspection
     self.trace = False

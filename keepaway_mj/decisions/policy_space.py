@@ -22,10 +22,10 @@ from keepaway_mj.decisions.state_variables import state_variables
 from keepaway_mj.skills import DECIDE, FIND_BALL, GETOPEN, GOTOBALL, HOLD, PASS
 from keepaway_mj.skills import worldmodel
 from keepaway_mj.skills.getopen import get_open_command
-from keepaway_mj.skills.gotoball import go_to_ball, intercept
+from keepaway_mj.skills.gotoball import intercept
 from keepaway_mj.skills.holdball import hold_ball
 from keepaway_mj.skills.look import align_neck, neck_toward, scan_neck, search_ball
-from keepaway_mj.skills.movement import NONE
+from keepaway_mj.skills.movement import NONE, move_to
 from keepaway_mj.skills.passball import pass_ball
 from keepaway_mj.skills import taker
 from keepaway_mj.skills.taker import nearest
@@ -60,36 +60,44 @@ def keeper_command(me, pos, vel, conf, heading, neck, keepers, passing_to, c, ou
       scan_neck(me, pos, conf, heading, neck, speed, c, out)
       return PASS
     passing_to[i] = -1
-  my_t, _, _ = intercept(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c)
-  mate_has, sooner = False, False
-  lead_t, lead_x, lead_y = math.inf, bx, by
+  mate_has = False
   for j in range(1, keepers + 1):
-    if j == me:
-      continue
     d = (pos[j, 0] - bx) ** 2 + (pos[j, 1] - by) ** 2
-    if d <= r2 and (d < my_d or (d == my_d and j < me)):
+    if j != me and d <= r2 and (d < my_d or (d == my_d and j < me)):
       mate_has = True
-    # Only whether a teammate beats me matters, so its search stops at my time.
-    facing = math.atan2(by - pos[j, 1], bx - pos[j, 0])
-    t, x, y = intercept(pos[j, 0], pos[j, 1], vel[j, 0], vel[j, 1], facing, bx, by, bvx, bvy, c,
-                        my_t)
-    if t < my_t or (t == my_t and j < me):
-      sooner = True
-      if t < lead_t:
-        lead_t, lead_x, lead_y = t, x, y
   if my_d <= r2 and not mate_has:
     out[0], out[1], out[2] = NONE, 0.0, 0.0
     scan_neck(me, pos, conf, heading, neck, speed, c, out)
     return DECIDE
-  if mate_has or sooner:
-    # The expected pass origin: the ball, or where the fastest teammate will take it.
-    ox, oy = (bx, by) if mate_has else (lead_x, lead_y)
-    get_open_command(me, pos, vel, heading, ox, oy, keepers + 1, c, out)
-    neck_toward(heading, neck, speed, math.atan2(-my, -mx), c, out)
-    return GETOPEN
-  go_to_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c, out)
+  if mate_has:
+    # A teammate has the ball: get open for a pass from it.  No interception matters.
+    return _get_open(me, pos, vel, heading, neck, speed, bx, by, keepers, c, out)
+  my_t, my_x, my_y = intercept(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c)
+  lead_t, lead_x, lead_y = math.inf, bx, by
+  for j in range(1, keepers + 1):
+    if j == me:
+      continue
+    # Only whether a teammate beats me matters, so its search stops at my time.
+    facing = math.atan2(by - pos[j, 1], bx - pos[j, 0])
+    t, x, y = intercept(pos[j, 0], pos[j, 1], vel[j, 0], vel[j, 1], facing, bx, by, bvx, bvy, c,
+                        my_t)
+    if (t < my_t or (t == my_t and j < me)) and t < lead_t:
+      lead_t, lead_x, lead_y = t, x, y
+  if lead_t < math.inf:
+    # A teammate gets there sooner: get open for a pass from where it will take the ball.
+    return _get_open(me, pos, vel, heading, neck, speed, lead_x, lead_y, keepers, c, out)
+  # GoToBall (`go_to_ball`) toward the interception already found above, not searched again.
+  move_to(mx, my, mvx, mvy, heading, my_x, my_y, True, c, out)
   neck_toward(heading, neck, speed, ball_angle, c, out)
   return GOTOBALL
+
+
+@njit(cache=True)
+def _get_open(me, pos, vel, heading, neck, speed, origin_x, origin_y, keepers, c, out):
+  """GetOpen for a pass expected from (origin_x, origin_y), looking toward the centre."""
+  get_open_command(me, pos, vel, heading, origin_x, origin_y, keepers + 1, c, out)
+  neck_toward(heading, neck, speed, math.atan2(-pos[me, 1], -pos[me, 0]), c, out)
+  return GETOPEN
 
 
 @njit(cache=True)
@@ -102,13 +110,14 @@ def _opponent_within(pos, x, y, first, distance):
 
 @njit(cache=True)
 def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, takers_strategy, passing_to,
-               bundle, belief_pos, belief_vel, confidence, kicked, modes, rows, states, teammates):
+               bundle, belief_pos, belief_vel, confidence, kicked, modes, rows, states, teammates,
+               command, power, direction, neck_out):
   """Every player's beliefs, command and skill for one cycle, each from its own observation.
 
-  The takers play strategy number `takers_strategy` of `taker.TAKERS`.  For each
-  forward at a decision step it also fills its state variables and its teammates from
-  nearest to farthest.  Returns how many forwards must decide.  One kernel for the
-  whole team, since each numba call costs about a microsecond.
+  The takers play strategy number `takers_strategy` of `taker.TAKERS`.  For each forward at a decision step it also fills its state variables and its
+  teammates from nearest to farthest.  Every command goes into the action arrays
+  (`send_row`); a decision replaces its forward's.  Returns how many forwards must
+  decide.  One kernel for the whole team, since each numba call costs about a microsecond.
   """
   c = bundle[0]
   worldmodel.update(visible, obs_pos, obs_vel, age, kicked, c, belief_pos, belief_vel, confidence)
@@ -126,14 +135,18 @@ def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, takers_st
     else:
       modes[i] = taker.play(takers_strategy, me, pos, vel, confidence[i, 0], heading[i], neck[i],
                             keepers, c, rows[i])
+    send_row(i, rows, belief_pos, heading, c, kicked, command, power, direction, neck_out)
   return deciding
 
 
 @njit(cache=True)
-def possession_command(me, action, teammates, pos, vel, conf, heading, neck, keepers, passing_to,
-                       bundle, out):
-  """Carries out a decision: Hold (0) or Pass(k) to teammates[k − 1]; returns the skill."""
+def possession_command(i, action, teammates, belief_pos, belief_vel, confidence, heading, neck,
+                       keepers, passing_to, bundle, rows, kicked, command, power, direction,
+                       neck_out):
+  """Carries out forward i's decision, Hold (0) or Pass(k) to teammates[i, k − 1], into its
+  command row and the action arrays; returns the skill."""
   c = bundle[0]
+  me, pos, vel, out = i + 1, belief_pos[i], belief_vel[i], rows[i]
   bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
   speed = math.sqrt(mvx * mvx + mvy * mvy)
@@ -141,28 +154,27 @@ def possession_command(me, action, teammates, pos, vel, conf, heading, neck, kee
     # Shield from the opponent nearest the holder: the one nearest the ball swaps
     # from cycle to cycle as the held ball moves about, and the ball would follow.
     opp = nearest(pos, mx, my, keepers + 1, pos.shape[0], -1)
-    hold_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1],
+    hold_ball(mx, my, mvx, mvy, heading[i], bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1],
               c.hold_distance, c, out)
     skill = HOLD
   else:
-    to = teammates[action - 1]
-    passing_to[me - 1] = to
+    to = teammates[i, action - 1]
+    passing_to[i] = to
     pressed = _opponent_within(pos, mx, my, keepers + 1, c.pass_pressed_range)
-    pass_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[to, 0], pos[to, 1], pressed, c,
-              out)
+    pass_ball(mx, my, mvx, mvy, heading[i], bx, by, bvx, bvy, pos[to, 0], pos[to, 1], pressed,
+              c, out)
     skill = PASS
-  scan_neck(me, pos, conf, heading, neck, speed, c, out)
+  scan_neck(me, pos, confidence[i], heading[i], neck[i], speed, c, out)
+  send_row(i, rows, belief_pos, heading, c, kicked, command, power, direction, neck_out)
   return skill
 
 
 @njit(cache=True)
-def send(rows, belief_pos, heading, bundle, kicked, command, power, direction, neck):
-  """Copies the command rows into the action arrays and remembers each player's own kick."""
-  c = bundle[0]
-  for i in range(rows.shape[0]):
-    worldmodel.own_kick(i + 1, belief_pos[i], heading[i], rows[i], c, kicked[i])
-    command[i] = int(rows[i, 0])
-    power[i], direction[i], neck[i] = rows[i, 1], rows[i, 2], rows[i, 3]
+def send_row(i, rows, belief_pos, heading, c, kicked, command, power, direction, neck):
+  """Copies player i's command row into the action arrays and remembers its own kick."""
+  worldmodel.own_kick(i + 1, belief_pos[i], heading[i], rows[i], c, kicked[i])
+  command[i] = int(rows[i, 0])
+  power[i], direction[i], neck[i] = rows[i, 1], rows[i, 2], rows[i, 3]
 
 
 class Decision(NamedTuple):
@@ -212,14 +224,13 @@ class Team:
     Their state variables are in `states[i]`; each needs `carry_out(i, action)`, and
     then `send()` gives the action for `env.step`.
     """
-    world = self.world
+    world, a = self.world, self.action
     self._heading, self._neck = observation["self_heading"], observation["self_neck"]
     deciding = team_cycle(
         observation["visible"], observation["position"], observation["velocity"],
         observation["age"], self._heading, self._neck, self.keepers, self._takers,
-        self.passing_to, self.c,
-        world.position, world.velocity, world.confidence, world.kicked, self.modes, self.rows,
-        self.states, self.teammates)
+        self.passing_to, self.c, world.position, world.velocity, world.confidence, world.kicked, self.modes, self.rows,
+        self.states, self.teammates, a["command"], a["power"], a["direction"], a["neck"])
     if not deciding:
       return []
     return [i for i in range(self.keepers) if self.modes[i] == DECIDE]
@@ -235,15 +246,13 @@ class Team:
         0 <= action < self.keepers):
       raise ValueError(f"a decision must be an integer action 0 (hold) .. {self.keepers - 1} "
                        f"(pass to the k-th nearest teammate), got {action!r}")
-    world = self.world
-    self.modes[i] = possession_command(i + 1, int(action), self.teammates[i], world.position[i],
-                                       world.velocity[i], world.confidence[i], self._heading[i],
-                                       self._neck[i], self.keepers, self.passing_to, self.c,
-                                       self.rows[i])
+    world, a = self.world, self.action
+    self.modes[i] = possession_command(i, int(action), self.teammates, world.position,
+                                       world.velocity, world.confidence, self._heading,
+                                       self._neck, self.keepers, self.passing_to, self.c,
+                                       self.rows, world.kicked,
+                                       a["command"], a["power"], a["direction"], a["neck"])
 
   def send(self) -> dict:
     """This cycle's action for `env.step`, once every decision is carried out."""
-    a = self.action
-    send(self.rows, self.world.position, self._heading, self.c, self.world.kicked, a["command"],
-         a["power"], a["direction"], a["neck"])
-    return a
+    return self.action

@@ -11,6 +11,7 @@ import math
 import numbers
 from collections.abc import Mapping
 
+import dm_env
 import numpy as np
 from dm_control.rl import control
 from dm_env import specs
@@ -24,6 +25,7 @@ from keepaway_mj.tasks.vision import VISIONS, observation_spec
 
 ACTION_FIELDS = ("command", "power", "direction", "neck")
 _NO_NOISE = np.empty(0)
+_INT, _FLOAT = np.dtype(np.int64), np.dtype(np.float64)
 
 DEFAULTS = dict(keepers=3, takers=2, region=params.COACH.region, vision="full",
                 noise=True, seed=None, time_limit=math.inf)
@@ -43,6 +45,16 @@ def _first_bad(a, low, high):
     if not low <= a[i] <= high:
       return i
   return -1
+
+
+@njit(cache=True)
+def _all_valid(command, power, direction, neck):
+  """Whether every command is 0–3 and every other entry in [-1, 1] (so not NaN)."""
+  for i in range(command.shape[0]):
+    if not (0 <= command[i] <= 3 and -1.0 <= power[i] <= 1.0 and -1.0 <= direction[i] <= 1.0
+            and -1.0 <= neck[i] <= 1.0):
+      return False
+  return True
 
 
 class Keepaway(control.Task):
@@ -105,6 +117,16 @@ class Keepaway(control.Task):
 
     The error names the player and the field; nothing is changed before the check.
     """
+    if type(action) is dict and len(action) == 4:
+      # The usual case, checked in one kernel call: exact dtypes and shapes, all in range.
+      # Anything else, valid or not, takes the full check below, which names the fault.
+      c, p = action.get("command"), action.get("power")
+      d, n = action.get("direction"), action.get("neck")
+      if (type(c) is np.ndarray and type(p) is np.ndarray and type(d) is np.ndarray
+          and type(n) is np.ndarray and c.dtype is _INT and p.dtype is _FLOAT
+          and d.dtype is _FLOAT and n.dtype is _FLOAT and c.shape == p.shape == d.shape
+          == n.shape == (self.players,) and _all_valid(c, p, d, n)):
+        return [c, p, d, n]
     if not isinstance(action, Mapping):
       raise ValueError(f"an action must be a dict with keys {list(ACTION_FIELDS)}, one (players,) "
                        f"array each; got {type(action).__name__}")
@@ -205,10 +227,28 @@ class Environment(control.Environment):
   """`control.Environment` with a per-player reward spec and actions always checked."""
 
   def step(self, action):
+    """`control.Environment.step`, in one call: this runs every cycle."""
+    task, physics = self._task, self._physics
     if self._reset_next_step:
       # The action is ignored on a resetting step, but a malformed one is still an error.
-      self._task.parse_action(action)
-    return super().step(action)
+      task.parse_action(action)
+      return self.reset()
+    task.before_step(action, physics)
+    physics.step(self._n_sub_steps)
+    task.after_step(physics)
+    reward = task.get_reward(physics)
+    observation = task.get_observation(physics)
+    if self._flat_observation:
+      observation = control.flatten_observation(observation)
+    self._step_count += 1
+    if self._step_count >= self._step_limit:
+      discount = 1.0
+    else:
+      discount = task.get_termination(physics)
+    if discount is not None:
+      self._reset_next_step = True
+      return dm_env.TimeStep(dm_env.StepType.LAST, reward, discount, observation)
+    return dm_env.TimeStep(dm_env.StepType.MID, reward, 1.0, observation)
 
   def reward_spec(self):
     return self._task.reward_spec()

@@ -1,7 +1,8 @@
 """The keepaway-mj command line: one subcommand per registered experiment.
 
-  keepaway-mj                             # the main job: Figure 7 (five learning runs)
-  keepaway-mj figure7 --hours 15
+  keepaway-mj                             # the main job: Figure 7 (five settings x 3 seeds)
+  keepaway-mj figure7 --hours 15 --seeds 3
+  keepaway-mj sweep --grid alpha=0.0625,0.125 --grid learner=q,sarsa --seeds 5 --out results/sweep
   keepaway-mj learn --hours 15 --alpha 0.125 --out results/learn
   keepaway-mj learn --resume results/learn
   keepaway-mj evaluate --checkpoint results/learn --episodes 500 --out results/eval
@@ -23,7 +24,7 @@ import typing
 
 from keepaway_mj.configs import option
 from keepaway_mj.decisions.policies import POLICIES
-from keepaway_mj.experiments import benchmarks, demo, figure7, learning, replay
+from keepaway_mj.experiments import benchmarks, demo, figure7, learning, replay, sweep
 from keepaway_mj.experiments import policy_evaluation as pe
 from keepaway_mj.learning import LEARNERS
 from keepaway_mj.learning import OPTIONS as LEARNER_OPTIONS
@@ -88,13 +89,24 @@ def run_benchmarks(config: benchmarks.BenchmarksConfig) -> None:
   print(f"wrote {config.out}/benchmarks.json and {config.out}/histograms.png")
 
 
-@EXPERIMENTS.add("figure7", label="the main job: five learning runs and the benchmarks")
+@EXPERIMENTS.add("figure7", label="the main job: Figure 7's five settings over seeds, and the "
+                 "benchmarks")
 def run_figure7(config: figure7.Figure7Config) -> None:
-  runs = len(figure7.RUNS)
+  runs = len(figure7.RUNS) * config.seeds
   with hours_bar(config.hours * runs, 1, desc=f"learning ({runs} runs)") as bar:
     result = figure7.run(config, progress=bar)
   print(figure7.table(result))
-  print(f"wrote {config.out}/learning_curve.png and {config.out}/summary.json")
+  print(f"wrote {config.out}/curves.png, summary.md, summary.csv, seeds.csv and sweep.json")
+
+
+@EXPERIMENTS.add("sweep", label="learning runs over a grid of learn settings x seeds")
+def run_sweep(config: sweep.SweepConfig) -> None:
+  config.check()
+  runs = len(sweep.grid_settings(config.grid)) * config.seeds
+  with hours_bar(config.hours * runs, 1, desc=f"learning ({runs} runs)") as bar:
+    result = sweep.run(config, progress=bar)
+  print(sweep.table(result))
+  print(f"wrote {config.out}/summary.md, summary.csv, seeds.csv, curves.png and sweep.json")
 
 
 @EXPERIMENTS.add("learn", label="one learning run")
@@ -157,7 +169,8 @@ def field_help(config: type, field: dataclasses.Field) -> str:
   if issubclass(config, learning.LearnConfig) and field.name in LEARNER_OPTIONS:
     taken = {name: learner_defaults(LEARNERS[name]) for name in LEARNERS}
     default = ", ".join(f"{name} {d[field.name]}" for name, d in taken.items() if field.name in d)
-  elif any(field.default is unset for unset in (None, False, dataclasses.MISSING)):
+  elif any(field.default is unset for unset in (None, False, dataclasses.MISSING)) or \
+      field.default == ():
     return field.metadata["help"]
   else:
     default = "%(default)s"      # argparse's, so a parser's set_defaults shows too
@@ -171,6 +184,10 @@ def add_options(parser: argparse.ArgumentParser, config: type) -> None:
     kind = next((t for t in typing.get_args(f.type) if t is not type(None)), f.type)
     if kind is bool:
       parser.add_argument(flag, dest=f.name, action="store_true", help=help_text)
+      continue
+    if typing.get_origin(f.type) is tuple:    # a repeatable flag; None until given once
+      parser.add_argument(flag, dest=f.name, action="append", type=typing.get_args(f.type)[0],
+                          metavar=f.metadata["metavar"], help=help_text)
       continue
     required = f.default is dataclasses.MISSING
     parser.add_argument(flag, dest=f.name, type=kind, choices=f.metadata["choices"],
@@ -195,7 +212,11 @@ def parse(argv=None, p=None) -> tuple[str, object]:
   if args["experiment"] is None:
     args = vars(p.parse_args([DEFAULT_EXPERIMENT]))
   name = args.pop("experiment")
-  return name, config_class(EXPERIMENTS[name])(**args)
+  config = config_class(EXPERIMENTS[name])
+  for f in dataclasses.fields(config):      # a repeatable flag gives a list, or None if unused
+    if typing.get_origin(f.type) is tuple:
+      args[f.name] = f.default if args[f.name] is None else tuple(args[f.name])
+  return name, config(**args)
 
 
 def main(argv=None) -> int:

@@ -12,7 +12,8 @@ machine.  The coordinates in use:
   "learner"           a learner's exploration and tie-breaks
   "policy"            a benchmark policy's own choices (Random's)
   "greedy"            the task of a learning run's greedy evaluation (Figure 7)
-  run name            a Figure-7 run's seed, e.g. derive(seed, "alpha_1_8")
+  "sweep", k          the k-th seed of a sweep (Figure 7's too), the same for every
+                      setting: common random numbers
   "collect", k        the task of policy evaluation's k-th collecting process
   "mc", "bootstrap"   policy evaluation's shuffling and its bootstrap
 

@@ -1,43 +1,33 @@
-"""The paper's Figure 7: five learning runs in parallel, against the benchmark policies.
+"""The paper's Figure 7 over seeds: five learning settings, each on the same seeds, with bands.
 
 Four learning rates around the paper's best and one run at 1/8 with 1% forced random
-actions, all with full 360° noise-free vision (Section 6).  The benchmarks (the
-policies tagged "figure7") are estimated separately in the same setting, and each
-run's final policy is evaluated greedily.  Everything goes into one results folder.
+actions, all with full 360° noise-free vision (Section 6), each over `seeds` seeds (the
+paper shows one run per setting).  It is a sweep (`keepaway_mj.experiments.sweep`) of
+these five settings, with the benchmark policies tagged "figure7" as horizontal lines:
+`curves.png` is the figure, with a 95% band per setting, and `summary.md`, `seeds.csv`
+and `sweep.json` hold the numbers.
 """
 
 import dataclasses
-import multiprocessing
-import pathlib
 
-from keepaway_mj import atomic, seeding
-from keepaway_mj.configs import Config, option, seed_option
+from keepaway_mj.configs import option
 from keepaway_mj.decisions.policies import POLICIES
-from keepaway_mj.experiments import benchmarks, learning
+from keepaway_mj.experiments import sweep
 
 RUNS = ({"alpha": 1 / 32}, {"alpha": 1 / 16}, {"alpha": 1 / 8}, {"alpha": 1 / 4},
         {"alpha": 1 / 8, "epsilon": 0.01})
 BENCHMARKS = POLICIES.tagged("figure7")
-LINE_STYLES = (":", "--", "-.", "-")      # one per benchmark line, in BENCHMARKS order
 
 
 @dataclasses.dataclass(frozen=True)
-class Figure7Config(Config):
-  """The main job: the five learning runs of `RUNS` and the benchmarks, in one folder."""
+class Figure7Config(sweep.RunsConfig):
+  """The main job: the five settings of `RUNS` over the same seeds, and the benchmarks."""
 
-  hours: float = option(15.0, "simulated hours per run", positive=True)
-  seed: int = seed_option()
   out: str = option("results/figure7", "the results folder")
-  processes: int = option(5, "worker processes", positive=True)
-  bench_episodes: int = option(500, "episodes per benchmark policy", positive=True)
-  greedy_episodes: int = option(300, "greedy episodes of each run's final policy", positive=True)
-  window: int = option(500, "episodes in the plotted moving average", positive=True)
 
-  def learn_configs(self) -> dict:
-    """Each run's LearnConfig by run name, its seed derived from the run's name."""
-    return {run_name(s): learning.LearnConfig(hours=self.hours, vision="full", **s,
-                                              seed=seeding.derive(self.seed, run_name(s)))
-            for s in RUNS}
+  def settings(self) -> dict:
+    """Each setting's learn settings by folder name (full vision, as in Section 6)."""
+    return {run_name(s): {**s, "vision": "full"} for s in RUNS}
 
 
 def run_name(settings: dict) -> str:
@@ -45,109 +35,13 @@ def run_name(settings: dict) -> str:
   return name + (f"_eps_{settings['epsilon']:g}" if settings.get("epsilon") else "")
 
 
-def _learn(job):
-  config, out, greedy_episodes, queue = job
-  progress = _QueueProgress(queue)
-  result = learning.run(config, out, resume=(pathlib.Path(out) / "checkpoint.npz").exists(),
-                        progress=progress)     # an interrupted job picks up where it stopped
-  result["greedy"] = learning.evaluate(out, greedy_episodes, seeding.derive(config.seed, "greedy"),
-                                       out=pathlib.Path(out) / "greedy")
-  return result
-
-
-def _benchmark(job):
-  name, episodes, seed, task, queue = job
-  ends = benchmarks.evaluate(name, episodes, seed, **task)
-  queue.put(("bench", episodes))
-  return name, benchmarks.summarize(ends)
-
-
-class _QueueProgress:
-  """Sends a worker's progress (simulated hours) to the parent's bar."""
-
-  def __init__(self, queue):
-    self.queue = queue
-
-  def update(self, hours):
-    self.queue.put(("hours", hours))
-
-
-def plot(results: dict, bench: dict, path, window: int) -> None:
-  import matplotlib
-  matplotlib.use("Agg")
-  import matplotlib.pyplot as plt
-  fig, ax = plt.subplots(figsize=(7.5, 4.8))
-  for name, r in results.items():
-    rows = learning.read_curve(pathlib.Path(r["folder"]) / "curve.csv")
-    c = r["config"]
-    label = f"α = 1/{round(1 / c['alpha'])}" + (f", {c['epsilon']:.0%} random" if c["epsilon"] else "")
-    learning.plot_average(ax, rows, window, label)
-  for (name, b), style in zip(bench.items(), LINE_STYLES):
-    ax.axhline(b["mean_s"], color="grey", linestyle=style, linewidth=1,
-               label=f"{POLICIES.label(name)} ({b['mean_s']:.1f} s)")
-  ax.set_title("Learning curves (Figure 7): Q-learning, full vision, 3v2 on 20 m", fontsize=10)
-  ax.legend(fontsize=7, loc="lower right", ncol=2)
-  ax.set_ylim(bottom=0)
-  fig.tight_layout()
-  atomic.save_figure(fig, path, dpi=150)
-  plt.close(fig)
-
-
-def run(config: Figure7Config, progress=None) -> dict:
-  """Runs the five learning runs and the benchmarks; writes `config.out`; returns its summary."""
-  config.check()
-  out, runs = pathlib.Path(config.out), config.learn_configs()
-  for name, run_config in runs.items():
-    run_config.check()
-    checkpoint = out / name / "checkpoint.npz"
-    if checkpoint.exists() and learning.config_from_checkpoint(
-        learning.load_checkpoint(checkpoint)) != run_config:
-      raise ValueError(f"{out / name} holds a run with other settings; remove it or choose "
-                       "another --out")
-  task = next(iter(runs.values())).task()
-  with multiprocessing.Manager() as manager:
-    queue = manager.Queue()
-    with multiprocessing.get_context("fork").Pool(config.processes) as pool:
-      learn_jobs = pool.map_async(_learn, [(c, out / name, config.greedy_episodes, queue)
-                                           for name, c in runs.items()])
-      bench_jobs = pool.map_async(_benchmark, [(b, config.bench_episodes, config.seed, task, queue)
-                                               for b in BENCHMARKS])
-      while not (learn_jobs.ready() and bench_jobs.ready()):
-        try:
-          kind, amount = queue.get(timeout=0.5)
-        except Exception:       # queue.Empty: nothing to report this half second
-          continue
-        if progress is not None and kind == "hours":
-          progress.update(amount)
-      learned = dict(zip(runs, learn_jobs.get()))
-      bench = dict(bench_jobs.get())
-  for name, r in learned.items():
-    r["folder"] = str(out / name)
-  plot(learned, bench, out / "learning_curve.png", config.window)
-  hand = bench["hand"]["mean_s"]
-  result = {"hours_per_run": config.hours, "benchmarks": bench,
-            "runs": {name: {"alpha": r["config"]["alpha"], "epsilon": r["config"]["epsilon"],
-                            "seed": r["config"]["seed"],
-                            "final_mean_s": r["final_mean_s"],
-                            "first_500_mean_s": r["first_500_mean_s"],
-                            "greedy_mean_s": r["greedy"]["mean_s"],
-                            "greedy_ci95_s": r["greedy"]["ci95_s"],
-                            "final_over_hand": r["final_mean_s"] / hand,
-                            "hold_fraction": r["hold_fraction"], "wall_s": r["wall_s"],
-                            "cycles_per_s": r["cycles_per_s"], "folder": r["folder"]}
-                     for name, r in learned.items()}}
-  atomic.write_json(out / "summary.json", result)
-  return result
+def run(config: Figure7Config, progress=None, engine=None) -> dict:
+  """Runs (or finishes) the five settings × seeds and the benchmarks; returns sweep.json's."""
+  return sweep.run(config, config.settings(), BENCHMARKS, progress,
+                   title=f"Learning curves (Figure 7), {config.seeds} seeds each: mean and 95% "
+                   "band; Q-learning, full vision, 3v2 on 20 m", engine=engine)
 
 
 def table(result: dict) -> str:
-  """A plain-text table of the runs against the hand-coded benchmark."""
-  hand = result["benchmarks"]["hand"]["mean_s"]
-  lines = ["benchmarks: " + ", ".join(f"{POLICIES.label(k)} {v['mean_s']:.2f} s"
-                                        for k, v in result["benchmarks"].items()),
-           f"{'run':22s} {'first 500':>9s} {'final':>7s} {'greedy':>14s} {'x hand':>7s} {'hold':>5s}"]
-  for name, r in result["runs"].items():
-    lines.append(f"{name:22s} {r['first_500_mean_s']:9.2f} {r['final_mean_s']:7.2f} "
-                 f"{r['greedy_mean_s']:7.2f} ± {r['greedy_ci95_s']:4.2f} "
-                 f"{r['final_mean_s'] / hand:7.2f} {r['hold_fraction']:5.0%}")
-  return "\n".join(lines)
+  """The settings over seeds, then every run."""
+  return sweep.table(result) + "\n\n" + sweep.seeds_table(result)

@@ -1,0 +1,326 @@
+"""Where a sweep's jobs run: processes on this machine (`local`) or a Ray cluster (`ray`).
+
+A job is a picklable callable `job(folder, progress)` that writes everything it makes
+into `folder` (relative to the sweep's results folder: `job.folder`) and calls
+`progress.update(hours)` as it simulates; a learning job's folder also holds its last
+checkpoint, from which the job resumes when it is called again.
+
+- `local` runs each job in a worker process that writes straight into the results folder.
+- `ray` runs each job as one Ray task with one CPU, in a scratch folder on whichever node
+  runs it: the task receives the folder's files (a checkpoint to resume from), ships each
+  new checkpoint back to the driver as it is written, and returns every file at the end.
+  The driver writes them into the results folder atomically, so no node needs the
+  driver's file system.
+
+On either engine, a job whose worker dies (killed, out of memory, node lost) runs again
+from the last checkpoint that reached the results folder, up to `RETRIES` times.
+"""
+
+import concurrent.futures
+import multiprocessing
+import os
+import pathlib
+import tempfile
+import time
+
+from keepaway_mj import atomic
+from keepaway_mj.registry import Registry
+
+ENGINES = Registry("engine")
+RETRIES = 3                 # times a job may lose its worker before the sweep gives up
+REPORT_EVERY_S = 0.5        # a worker's progress reports, at most this often
+
+
+def cores() -> int:
+  """The cores this process may use."""
+  return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+
+
+def read_files(folder) -> dict:
+  """Every regular file under `folder` as {relative path: bytes}, leaving out temporary ones."""
+  folder = pathlib.Path(folder)
+  if not folder.is_dir():
+    return {}
+  return {p.relative_to(folder).as_posix(): p.read_bytes() for p in sorted(folder.rglob("*"))
+          if p.is_file() and not p.name.startswith(".")}
+
+
+def write_files(folder, files: dict) -> None:
+  """Writes {relative path: bytes} into `folder`, each file atomically.
+
+  A checkpoint's curve goes before the checkpoint (resume trims a longer curve) and
+  `summary.json`, which marks a finished job, goes last.
+  """
+  folder = pathlib.Path(folder)
+  def order(name):
+    return (name.endswith("summary.json"), name.endswith("checkpoint.npz"), name)
+  for name in sorted(files, key=order):
+    with atomic.replacing(folder / name, "wb") as f:
+      f.write(files[name])
+
+
+class _Reporter:
+  """A job's progress in the worker: cumulative hours, sent to the driver now and then."""
+
+  def __init__(self, key, attempt, send):
+    self.key, self.attempt, self.send = key, attempt, send
+    self.hours, self.last = 0.0, 0.0
+
+  def update(self, hours):
+    self.hours += hours
+    now = time.monotonic()
+    if now - self.last >= REPORT_EVERY_S:
+      self.flush()
+      self.last = now
+
+  def flush(self):
+    self.send((self.key, self.attempt, self.hours, os.getpid()))
+
+
+class _Driver:
+  """What both engines share: submitted jobs by key, their attempts and workers' pids."""
+
+  def __init__(self, root):
+    self.root = pathlib.Path(root)
+    self.jobs, self.attempts, self.pids = {}, {}, {}
+
+  def submit(self, key, job):
+    self.jobs[key] = job
+    self.attempts[key] = self.attempts.get(key, -1) + 1
+    return self._submit(key, job, self.attempts[key])
+
+  def _take(self, report):
+    """A report (key, attempt, cumulative hours, pid) of the current attempt, or None."""
+    key, attempt, hours, pid = report
+    if attempt != self.attempts.get(key):
+      return None
+    self.pids[key] = pid
+    return key, hours
+
+
+@ENGINES.add("local", label="worker processes on this machine")
+class LocalEngine(_Driver):
+  """Jobs in a pool of forked worker processes that share the results folder."""
+
+  def __init__(self, root, workers=None, address=None):
+    if address is not None:
+      raise ValueError("address is for the ray engine")
+    super().__init__(root)
+    self.workers = workers or cores()
+    self.context = multiprocessing.get_context("fork")
+    self.manager = self.context.Manager()     # a queue that survives a worker killed mid-put
+    self.queue = self.manager.Queue()
+    self.pool = None
+    self.handles = {}
+
+  def _submit(self, key, job, attempt):
+    if self.pool is None:
+      self.pool = concurrent.futures.ProcessPoolExecutor(self.workers, mp_context=self.context)
+    future = self.pool.submit(_run_local, key, attempt, job, str(self.root / job.folder),
+                              self.queue)
+    self.handles[future] = key
+    return future
+
+  def wait(self, handles, timeout):
+    """(finished, lost) among `handles` within `timeout` s; a job's own error is raised."""
+    done, _ = concurrent.futures.wait(handles, timeout, concurrent.futures.FIRST_COMPLETED)
+    finished, lost = [], []
+    for future in done:
+      try:
+        future.result()
+        finished.append(future)
+      except concurrent.futures.process.BrokenProcessPool:
+        lost.append(future)      # a worker died: the pool and every job on it are gone
+    if lost:
+      self.pool.shutdown(wait=False, cancel_futures=True)
+      self.pool = None
+    return finished, lost
+
+  def reports(self) -> list:
+    out = []
+    while True:
+      try:
+        report = self.queue.get_nowait()
+      except Exception:    # queue.Empty, through the manager's proxy
+        return out
+      taken = self._take(report)
+      if taken:
+        out.append(taken)
+
+  def close(self):
+    if self.pool is not None:
+      self.pool.shutdown(wait=True, cancel_futures=True)
+    self.manager.shutdown()
+
+
+def _run_local(key, attempt, job, folder, queue):
+  reporter = _Reporter(key, attempt, queue.put)
+  job(pathlib.Path(folder), reporter)
+  reporter.flush()
+
+
+@ENGINES.add("ray", label="one Ray task per job, on a cluster or a local Ray")
+class RayEngine(_Driver):
+  """Jobs as Ray tasks (one CPU each) that ship their folders' files to and from the driver."""
+
+  def __init__(self, root, workers=None, address=None):
+    try:
+      import ray
+    except ImportError:
+      raise ValueError('the ray engine needs Ray: pip install -e ".[ray]"') from None
+    super().__init__(root)
+    self.ray = ray
+    if address is not None:
+      ray.init(address=address, logging_level="warning")
+    else:     # a local Ray; its workers import this very keepaway_mj, installed or not
+      package_root = str(pathlib.Path(__file__).resolve().parents[2])
+      ray.init(num_cpus=workers or cores(), include_dashboard=False, logging_level="warning",
+               runtime_env={"env_vars": {"PYTHONPATH": package_root}})
+    self.inbox = ray.remote(num_cpus=0)(_Inbox).remote()
+    self.task = ray.remote(num_cpus=1, max_retries=0)(_run_ray)
+    self.handles = {}
+    self.lost_errors = tuple(getattr(ray.exceptions, name) for name in (
+        "WorkerCrashedError", "NodeDiedError", "LocalRayletDiedError", "ObjectLostError",
+        "OwnerDiedError", "ActorDiedError") if hasattr(ray.exceptions, name))
+
+  def _submit(self, key, job, attempt):
+    ref = self.task.remote(key, attempt, job, read_files(self.root / job.folder), self.inbox)
+    self.handles[ref] = key
+    return ref
+
+  def wait(self, handles, timeout):
+    """(finished, lost) among `handles` within `timeout` s; a job's own error is raised."""
+    self.reports_pending = self._drain()      # snapshots first: a retry resumes from them
+    ready, _ = self.ray.wait(list(handles), num_returns=len(handles), timeout=timeout)
+    finished, lost = [], []
+    for ref in ready:
+      key = self.handles.pop(ref)
+      try:
+        files = self.ray.get(ref)
+      except self.lost_errors:
+        lost.append(ref)
+        continue
+      except self.ray.exceptions.RayTaskError as e:
+        raise e.as_instanceof_cause() from None
+      self.attempts[key] += 1        # later snapshots of this job are stale
+      write_files(self.root / self.jobs[key].folder, files)
+      finished.append(ref)
+    if lost:
+      self.reports_pending += self._drain()
+    return finished, lost
+
+  def _drain(self) -> list:
+    hours, snapshots = self.ray.get(self.inbox.take.remote())
+    for (key, attempt), files in snapshots.items():
+      if attempt == self.attempts.get(key):
+        write_files(self.root / self.jobs[key].folder, files)
+    return [t for t in map(self._take, hours) if t]
+
+  def reports(self) -> list:
+    out, self.reports_pending = getattr(self, "reports_pending", []), []
+    return out
+
+  def close(self):
+    self.ray.shutdown()
+
+
+class _Inbox:
+  """A Ray actor holding the workers' latest progress and checkpoints until the driver takes them."""
+
+  def __init__(self):
+    self.hours, self.snapshots = [], {}
+
+  def report(self, report):
+    self.hours.append(report)
+
+  def snapshot(self, key, attempt, files):
+    self.snapshots[key, attempt] = files
+
+  def take(self):
+    taken = self.hours, self.snapshots
+    self.hours, self.snapshots = [], {}
+    return taken
+
+
+class _Shipper(_Reporter):
+  """A Ray task's progress: also ships each new checkpoint of its folder to the driver.
+
+  `update` comes between episodes, never during a checkpoint's write, so the folder is
+  consistent whenever it is read here.
+  """
+
+  def __init__(self, key, attempt, inbox, folder):
+    super().__init__(key, attempt, lambda report: inbox.report.remote(report))
+    self.inbox, self.folder = inbox, folder
+    self.stamp = self._stamp()
+
+  def _stamp(self):
+    try:
+      s = os.stat(self.folder / "checkpoint.npz")
+    except FileNotFoundError:
+      return None
+    return s.st_ino, s.st_mtime_ns, s.st_size
+
+  def update(self, hours):
+    stamp = self._stamp()
+    if stamp != self.stamp:
+      import ray
+      ray.get(self.inbox.snapshot.remote(self.key, self.attempt, read_files(self.folder)))
+      self.stamp = stamp
+    super().update(hours)
+
+
+def _run_ray(key, attempt, job, files, inbox):
+  with tempfile.TemporaryDirectory(prefix="keepaway-mj-") as scratch:
+    folder = pathlib.Path(scratch) / "job"
+    write_files(folder, files)
+    shipper = _Shipper(key, attempt, inbox, folder)
+    job(folder, shipper)
+    shipper.flush()
+    return read_files(folder)
+
+
+def execute(jobs: list, root, engine, progress=None, done_hours=None) -> list:
+  """Runs `jobs` on `engine` until all have finished; returns the jobs that lost a worker.
+
+  `progress.update(hours)` counts every job's simulated hours once, a retried job's
+  included; `done_hours` {key: hours} are hours already counted (finished or resumed work).
+  Each lost job is listed as {"folder", "attempt", "from_episode"}.
+  """
+  counted = dict(done_hours or {})
+  running = {engine.submit(key, job): key for key, job in jobs}
+  lost_jobs = []
+  try:
+    while running:
+      finished, lost = engine.wait(list(running), 0.5)
+      for key, hours in engine.reports():
+        if progress is not None and hours > counted.get(key, 0.0):
+          progress.update(hours - counted.get(key, 0.0))
+        counted[key] = max(hours, counted.get(key, 0.0))
+      for handle in finished:      # its last report may be stale by now: count it whole
+        key = running.pop(handle)
+        rest = engine.jobs[key].hours - counted.get(key, 0.0)
+        if progress is not None and rest > 0:
+          progress.update(rest)
+        counted[key] = max(engine.jobs[key].hours, counted.get(key, 0.0))
+      for handle in lost:
+        key = running.pop(handle)
+        job = engine.jobs[key]
+        if engine.attempts[key] >= RETRIES:
+          raise RuntimeError(f"{job.folder}: its worker was lost {RETRIES + 1} times")
+        lost_jobs.append({"folder": job.folder, "attempt": engine.attempts[key] + 1,
+                          "from_episode": _checkpoint_episodes(engine.root / job.folder)})
+        running[engine.submit(key, job)] = key
+  finally:
+    engine.close()
+  return lost_jobs
+
+
+def _checkpoint_episodes(folder) -> int:
+  """Episodes in the folder's checkpoint (0 if it has none): where a retry starts."""
+  import numpy as np
+  try:
+    with np.load(pathlib.Path(folder) / "checkpoint.npz", allow_pickle=False) as data:
+      return int(data["episodes"])
+  except FileNotFoundError:
+    return 0

@@ -235,21 +235,26 @@ def test_figure7_refuses_a_folder_with_other_settings(small_run, tmp_path):
   import shutil
   from keepaway_mj.experiments import figure7
   out, _, _ = small_run
-  shutil.copytree(out, tmp_path / "alpha_1_32")
+  shutil.copytree(out, tmp_path / "alpha_1_32" / "seed_0")
   with pytest.raises(ValueError, match="other settings"):
     figure7.run(figure7.Figure7Config(hours=0.08, out=str(tmp_path)))
 
 
 def test_figure7_writes_its_folder(tmp_path):
   from keepaway_mj.experiments import figure7
-  result = figure7.run(figure7.Figure7Config(hours=0.03, bench_episodes=20, out=str(tmp_path)))
-  assert set(result["runs"]) == {figure7.run_name(r) for r in figure7.RUNS}
-  for name, run in result["runs"].items():
-    assert (tmp_path / name / "curve.csv").exists() and (tmp_path / name / "greedy").is_dir()
-    assert run["final_mean_s"] > 0 and 0 <= run["hold_fraction"] <= 1
-  assert set(result["benchmarks"]) == set(figure7.BENCHMARKS)
-  assert (tmp_path / "learning_curve.png").read_bytes()[:4] == b"\x89PNG"
-  assert json.loads((tmp_path / "summary.json").read_text())["hours_per_run"] == 0.03
+  result = figure7.run(figure7.Figure7Config(hours=0.03, seeds=2, bench_episodes=20,
+                                             greedy_episodes=10, out=str(tmp_path)))
+  names = [figure7.run_name(r) for r in figure7.RUNS]
+  assert [r["setting"] for r in result["summary"]] == names
+  for name in names:
+    for k in (0, 1):
+      assert (tmp_path / name / f"seed_{k}" / "curve.csv").exists()
+      assert (tmp_path / name / f"seed_{k}" / "greedy" / "summary.json").exists()
+  assert all(r["final_mean_s"] > 0 and 0 <= r["hold_fraction"] <= 1 for r in result["seeds"])
+  assert len(result["seeds"]) == 10 and all(r["seeds"] == 2 for r in result["summary"])
+  assert set(result["benchmarks"]["3v2_20m_full"]) == set(figure7.BENCHMARKS)
+  assert (tmp_path / "curves.png").read_bytes()[:4] == b"\x89PNG"
+  assert json.loads((tmp_path / "sweep.json").read_text())["config"]["hours"] == 0.03
 
 
 def test_hours_bar_stops_at_its_total():

@@ -294,6 +294,7 @@ def execute(jobs: list, root, engine, progress=None, done_hours=None) -> list:
     while running:
       finished, lost = engine.wait(list(running), 0.5)
       for key, hours in engine.reports():
+        hours = min(hours, engine.jobs[key].hours)     # the last episode ends past the total
         if progress is not None and hours > counted.get(key, 0.0):
           progress.update(hours - counted.get(key, 0.0))
         counted[key] = max(hours, counted.get(key, 0.0))

@@ -183,7 +183,9 @@ def plan(config: RunsConfig, settings: dict, policies=("hand",)) -> dict:
   for name, s in settings.items():
     for k in range(config.seeds):
       c = learning.LearnConfig(**s, hours=config.hours, seed=run_seed(config.seed, k))
-      c.check()
+      if k == 0:      # the learner checks its own settings (alpha's range, say)
+        c.check()
+        learning.make_learner(c)
       jobs[f"{name}/seed_{k}"] = LearnJob(f"{name}/seed_{k}", c, config.greedy_episodes)
   for task in _tasks(jobs):
     for policy in policies:

@@ -377,11 +377,13 @@ def plot(root, config: RunsConfig, settings: dict, jobs: dict, result: dict, pat
   matplotlib.use("Agg")
   import matplotlib.pyplot as plt
   grid = np.linspace(0, config.hours, GRID_POINTS)
+  rows = {name: [learning.read_curve(root / jobs[f"{name}/seed_{k}"].folder / "curve.csv")
+                 for k in range(config.seeds)] for name in settings}
+  # A short run gets a shorter window, so that its curve still has a fifth of its episodes.
+  window = max(1, min(config.smooth, min(len(r) for runs in rows.values() for r in runs) // 5))
   fig, ax = plt.subplots(figsize=(7.5, 4.8))
-  for name in settings:
-    curves = [smoothed(learning.read_curve(root / jobs[f"{name}/seed_{k}"].folder / "curve.csv"),
-                       config.smooth, grid) for k in range(config.seeds)]
-    mean, half = statistics.band(curves, grid)
+  for name, runs in rows.items():
+    mean, half = statistics.band([smoothed(r, window, grid) for r in runs], grid)
     (line,) = ax.plot(grid, mean, linewidth=1.2, label=name)
     if config.seeds > 1:
       ax.fill_between(grid, mean - half, mean + half, color=line.get_color(), alpha=0.2,
@@ -393,7 +395,8 @@ def plot(root, config: RunsConfig, settings: dict, jobs: dict, result: dict, pat
       ax.axhline(b["mean_s"], color="grey", linestyle=next(styles), linewidth=1,
                  label=f"{POLICIES.label(policy)}{', ' + task if many else ''} ({b['mean_s']:.1f} s)")
   ax.set_xlabel("training time (simulated hours)")
-  ax.set_ylabel(f"episode length (s), mean of the last {config.smooth} episodes")
+  ax.set_xlim(0, config.hours)
+  ax.set_ylabel(f"episode length (s), mean of the last {window} episodes")
   ax.set_title(title or f"{config.seeds} seeds per setting: mean and 95% band", fontsize=10)
   ax.legend(fontsize=7, loc="lower right", ncol=2)
   ax.set_ylim(bottom=0)

@@ -85,13 +85,19 @@ def test_a_grid_is_every_combination_named_from_its_values():
   assert settings["alpha_0.25-learner_sarsa-memory_4096"] == {"alpha": 0.25, "learner": "sarsa",
                                                               "memory": 4096}
   assert sweep.grid_settings([]) == {"base": {}}
+  games = sweep.grid_settings(["keepers+takers+region=4+3+25,5+4+30", "learner=q"])
+  assert games == {"keepers_4-takers_3-region_25-learner_q": dict(keepers=4, takers=3, region=25.0,
+                                                                  learner="q"),
+                   "keepers_5-takers_4-region_30-learner_q": dict(keepers=5, takers=4, region=30.0,
+                                                                  learner="q")}
 
 
 @pytest.mark.parametrize("items,word", [
     (["bogus=1"], "unknown learn setting 'bogus'"), (["seed=1,2"], "--seeds"),
     (["hours=1"], "--hours"), (["alpha"], "SETTING=VALUE"), (["alpha="], "SETTING=VALUE"),
     (["memory=lots"], "int"), (["alpha=0.1,0.1"], "repeats"),
-    (["alpha=0.1", "alpha=0.2"], "twice")])
+    (["alpha=0.1", "alpha=0.2"], "twice"), (["keepers+takers=4+3,5"], "2 values joined by +"),
+    (["keepers+keepers=4+4"], "twice")])
 def test_a_bad_grid_is_a_clear_error(items, word):
   with pytest.raises(ValueError, match=word):
     sweep.grid_settings(items)

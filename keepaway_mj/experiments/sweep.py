@@ -71,33 +71,45 @@ class SweepConfig(RunsConfig):
   """A sweep: every combination of the grid's values, each over the same seeds."""
 
   grid: tuple[str, ...] = option((), "a learn setting and its values, SETTING=V1,V2,...; "
-                                 "repeat for more settings", metavar="SETTING=VALUES")
+                                 "repeat for more settings; A+B=a1+b1,a2+b2 varies A and B "
+                                 "together", metavar="SETTING=VALUES")
 
   def check(self) -> None:
     super().check()
     grid_settings(self.grid)
 
 
-def parse_grid(items) -> dict:
-  """{setting: values} from "SETTING=V1,V2" items, each value of the LearnConfig field's type."""
-  grid = {}
+def parse_grid(items) -> list:
+  """The grid's axes from "SETTING=V1,V2" items: a list of [{setting: value}, ...], one per item.
+
+  Settings joined by "+" vary together: "learner+tilings=q+2001,sarsa+2005" is one axis
+  of two points.  Each value is of its LearnConfig field's type.
+  """
+  axes, seen = [], set()
   for item in items:
     key, sep, values = item.partition("=")
-    key = key.strip().replace("-", "_")
-    if not sep or not key or not values.strip():
+    keys = [k.strip().replace("-", "_") for k in key.split("+")]
+    if not sep or not all(keys) or not values.strip():
       raise ValueError(f"grid item {item!r} is not SETTING=VALUE[,VALUE...]")
-    if key in OWN_FLAGS:
-      raise ValueError(f"grid: {key} is set for the whole sweep by {OWN_FLAGS[key]}")
-    if key not in LEARN_FIELDS:
-      known = ", ".join(k for k in LEARN_FIELDS if k not in OWN_FLAGS)
-      raise ValueError(f"grid: unknown learn setting {key!r}; known: {known}")
-    if key in grid:
-      raise ValueError(f"grid: {key} is given twice")
-    parsed = tuple(_value(LEARN_FIELDS[key], v.strip()) for v in values.split(","))
-    if len(set(parsed)) != len(parsed):
+    for k in keys:
+      if k in OWN_FLAGS:
+        raise ValueError(f"grid: {k} is set for the whole sweep by {OWN_FLAGS[k]}")
+      if k not in LEARN_FIELDS:
+        known = ", ".join(f for f in LEARN_FIELDS if f not in OWN_FLAGS)
+        raise ValueError(f"grid: unknown learn setting {k!r}; known: {known}")
+      if k in seen:
+        raise ValueError(f"grid: {k} is given twice")
+      seen.add(k)
+    points = []
+    for point in values.split(","):
+      parts = point.split("+")
+      if len(parts) != len(keys):
+        raise ValueError(f"grid: {point!r} needs {len(keys)} values joined by + for {key}")
+      points.append({k: _value(LEARN_FIELDS[k], v.strip()) for k, v in zip(keys, parts)})
+    if len({tuple(p.values()) for p in points}) != len(points):
       raise ValueError(f"grid: {key} repeats a value in {values!r}")
-    grid[key] = parsed
-  return grid
+    axes.append(points)
+  return axes
 
 
 def _value(field: dataclasses.Field, text: str):
@@ -119,8 +131,8 @@ def setting_name(settings: dict) -> str:
 
 def grid_settings(items) -> dict:
   """Every combination of the grid's values, {name: settings}, in the grid's order."""
-  grid = parse_grid(items)
-  combos = [dict(zip(grid, values)) for values in itertools.product(*grid.values())]
+  combos = [{k: v for point in points for k, v in point.items()}
+            for points in itertools.product(*parse_grid(items))]
   return {setting_name(s): s for s in combos}
 
 

@@ -93,7 +93,8 @@ def run_benchmarks(config: benchmarks.BenchmarksConfig) -> None:
                  "benchmarks")
 def run_figure7(config: figure7.Figure7Config) -> None:
   runs = len(figure7.RUNS) * config.seeds
-  with hours_bar(config.hours * runs, 1, desc=f"learning ({runs} runs)") as bar:
+  with hours_bar(config.hours * runs, 1, desc=f"learning ({runs} runs)") as bar, \
+      _resumable(config):
     result = figure7.run(config, progress=bar)
   print(figure7.table(result))
   print(f"wrote {config.out}/curves.png, summary.md, summary.csv, seeds.csv and sweep.json")
@@ -103,10 +104,21 @@ def run_figure7(config: figure7.Figure7Config) -> None:
 def run_sweep(config: sweep.SweepConfig) -> None:
   config.check()
   runs = len(sweep.grid_settings(config.grid)) * config.seeds
-  with hours_bar(config.hours * runs, 1, desc=f"learning ({runs} runs)") as bar:
+  with hours_bar(config.hours * runs, 1, desc=f"learning ({runs} runs)") as bar, \
+      _resumable(config):
     result = sweep.run(config, progress=bar)
   print(sweep.table(result))
   print(f"wrote {config.out}/summary.md, summary.csv, seeds.csv, curves.png and sweep.json")
+
+
+@contextlib.contextmanager
+def _resumable(config):
+  """Ends an interrupted sweep with one line saying how to finish it (no traceback)."""
+  try:
+    yield
+  except KeyboardInterrupt:
+    raise SystemExit(f"\ninterrupted: run the same command again to finish {config.out} "
+                     "(finished runs are kept, the others resume from their checkpoints)") from None
 
 
 @EXPERIMENTS.add("learn", label="one learning run")

@@ -147,9 +147,14 @@ class LocalEngine(_Driver):
       if taken:
         out.append(taken)
 
-  def close(self):
+  def close(self, abort=False):
+    """Shuts the pool down; `abort` (an error or an interrupt) stops the running jobs too."""
     if self.pool is not None:
-      self.pool.shutdown(wait=True, cancel_futures=True)
+      processes = list(getattr(self.pool, "_processes", {}).values())   # no public way in 3.11
+      self.pool.shutdown(wait=not abort, cancel_futures=True)
+      if abort:
+        for process in processes:
+          process.terminate()
     self.manager.shutdown()
 
 
@@ -220,8 +225,8 @@ class RayEngine(_Driver):
     out, self.reports_pending = getattr(self, "reports_pending", []), []
     return out
 
-  def close(self):
-    self.ray.shutdown()
+  def close(self, abort=False):
+    self.ray.shutdown()     # a driver's exit also ends the tasks it still owns
 
 
 class _Inbox:
@@ -312,8 +317,10 @@ def execute(jobs: list, root, engine, progress=None, done_hours=None) -> list:
         lost_jobs.append({"folder": job.folder, "attempt": engine.attempts[key] + 1,
                           "from_episode": _checkpoint_episodes(engine.root / job.folder)})
         running[engine.submit(key, job)] = key
-  finally:
-    engine.close()
+  except BaseException:
+    engine.close(abort=True)
+    raise
+  engine.close()
   return lost_jobs
 
 

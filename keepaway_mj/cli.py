@@ -102,7 +102,6 @@ def run_figure7(config: figure7.Figure7Config) -> None:
 
 @EXPERIMENTS.add("sweep", label="learning runs over a grid of learn settings x seeds")
 def run_sweep(config: sweep.SweepConfig) -> None:
-  config.check()
   runs = len(sweep.grid_settings(config.grid)) * config.seeds
   with hours_bar(config.hours * runs, 1, desc=f"learning ({runs} runs)") as bar, \
       _resumable(config):

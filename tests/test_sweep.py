@@ -103,6 +103,17 @@ def test_a_bad_grid_is_a_clear_error(items, word):
     sweep.grid_settings(items)
 
 
+def test_the_command_line_repeats_grid_and_takes_the_configs_defaults():
+  from keepaway_mj import cli
+  _, config = cli.parse(["sweep", "--grid", "alpha=0.125,0.25", "--grid", "learner=q,sarsa"])
+  assert config.grid == ("alpha=0.125,0.25", "learner=q,sarsa")
+  assert len(sweep.grid_settings(config.grid)) == 4
+  _, config = cli.parse(["sweep"])
+  assert config == sweep.SweepConfig() and config.grid == () and config.engine == "local"
+  name, config = cli.parse([])
+  assert name == "figure7" and config.seeds == 3 and config.hours == 15.0
+
+
 @pytest.mark.parametrize("flags,word", [(["--grid", "bogus=1"], "bogus"),
                                         (["--grid", "alpha=3"], "alpha"),
                                         (["--grid", "lam=0.5"], "lam"),

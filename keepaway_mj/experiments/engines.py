@@ -183,7 +183,7 @@ class RayEngine(_Driver):
                runtime_env={"env_vars": {"PYTHONPATH": package_root}})
     self.inbox = ray.remote(num_cpus=0)(_Inbox).remote()
     self.task = ray.remote(num_cpus=1, max_retries=0)(_run_ray)
-    self.handles = {}
+    self.handles, self.reports_pending = {}, []
     self.lost_errors = tuple(getattr(ray.exceptions, name) for name in (
         "WorkerCrashedError", "NodeDiedError", "LocalRayletDiedError", "ObjectLostError",
         "OwnerDiedError", "ActorDiedError") if hasattr(ray.exceptions, name))
@@ -195,7 +195,7 @@ class RayEngine(_Driver):
 
   def wait(self, handles, timeout):
     """(finished, lost) among `handles` within `timeout` s; a job's own error is raised."""
-    self.reports_pending = self._drain()      # snapshots first: a retry resumes from them
+    self.reports_pending += self._drain()     # snapshots first: a retry resumes from them
     ready, _ = self.ray.wait(list(handles), num_returns=len(handles), timeout=timeout)
     finished, lost = [], []
     for ref in ready:
@@ -222,7 +222,7 @@ class RayEngine(_Driver):
     return [t for t in map(self._take, hours) if t]
 
   def reports(self) -> list:
-    out, self.reports_pending = getattr(self, "reports_pending", []), []
+    out, self.reports_pending = self.reports_pending, []
     return out
 
   def close(self, abort=False):

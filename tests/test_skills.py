@@ -23,7 +23,6 @@ from keepaway_mj.skills.kicking import freeze_ball, kick_to_spot
 from keepaway_mj.skills.look import neck_toward
 from keepaway_mj.skills.movement import move_to
 from keepaway_mj.skills.passball import pass_ball, pass_speed
-from keepaway_mj.skills.taker import framework_2005
 
 C = constants.make(20.0)[0]
 KICKABLE = params.KICKABLE_RADIUS
@@ -297,18 +296,26 @@ def taker_situation():
   return env
 
 
-def takers_rows(env, strategy=framework_2005):
+def takers_rows(env, strategy="framework-2005", direct=False):
+  """Both takers' rows and skills by `strategy`, through `taker.play` (or called `direct`ly)."""
   pos, vel, head = true_state(env)
   necks = env.physics.necks()
   rows, skills = np.zeros((2, 4)), []
   for j in range(2):
-    skills.append(strategy(4 + j, pos, vel, 1.0, head[3 + j], necks[3 + j], 3, C, rows[j]))
+    me = 4 + j
+    if direct:
+      speed = math.hypot(*vel[me])
+      skills.append(taker.TAKERS[strategy](me, pos, vel, head[me - 1], necks[me - 1], 3, speed, C,
+                                           rows[j]))
+    else:
+      skills.append(taker.play(taker.number(strategy), me, pos, vel, 1.0, head[me - 1],
+                               necks[me - 1], 3, C, rows[j]))
   return rows, skills
 
 
 def test_the_2001_takers_both_go_to_the_ball():
   env = taker_situation()
-  rows, skills = takers_rows(env, taker.TAKERS["paper-2001"])
+  rows, skills = takers_rows(env, "paper-2001")
   # The second taker does not wait for its teammate, where the 2005 rule only faces
   # the ball: 2.4 m off with the ball behind it, it dashes backward to it.
   assert skills == [HOLD, GOTOBALL]
@@ -327,9 +334,7 @@ def test_taker_strategies_are_registered_and_chosen_by_name():
   # `play` dispatches each number to the strategy registered in that place.
   env = taker_situation()
   for name in taker.TAKERS:
-    code = taker.number(name)
-    direct = takers_rows(env, taker.TAKERS[name])
-    played = takers_rows(env, lambda *a, code=code: taker.play(code, *a))
+    direct, played = takers_rows(env, name, direct=True), takers_rows(env, name)
     assert direct[1] == played[1] and np.array_equal(direct[0], played[0])
   with pytest.raises(ValueError, match="unknown taker strategy 'zone'"):
     Team(3, 2, 20.0, policies.Hold(3, 2), takers_strategy="zone")

@@ -345,27 +345,38 @@ def markdown(result: dict) -> str:
   return "\n".join(lines) + "\n"
 
 
+def _aligned(header: dict, rows) -> list:
+  """Text lines of a table: `header` maps each column's title to its width (the first column
+  left-aligned, the rest right-aligned); `rows` are lists of cell strings."""
+  widths = list(header.values())
+
+  def line(cells):
+    return " ".join(c.ljust(w) if k == 0 else c.rjust(w)
+                    for k, (c, w) in enumerate(zip(cells, widths)))
+
+  return [line(list(header))] + [line(cells) for cells in rows]
+
+
 def seeds_table(result: dict) -> str:
   """A plain-text table of every run: one line per setting and seed."""
-  lines = [f"{'setting':28s} {'seed':>4s} {'episodes':>8s} {'first 500':>9s} {'final':>7s} "
-           f"{'greedy':>15s} {'hand':>6s} {'x hand':>6s} {'hold':>5s}"]
-  for r in result["seeds"]:
-    lines.append(f"{r['setting']:28s} {r['seed_index']:4d} {r['episodes']:8d} "
-                 f"{r['first_500_mean_s']:9.2f} {r['final_mean_s']:7.2f} "
-                 f"{r['greedy_mean_s']:7.2f} ± {r['greedy_ci95_s']:5.2f} {r['hand_mean_s']:6.2f} "
-                 f"{r['final_over_hand']:6.2f} {r['hold_fraction']:5.0%}")
-  return "\n".join(lines)
+  header = {"setting": 28, "seed": 4, "episodes": 8, "first 500": 9, "final": 7, "greedy": 15,
+            "hand": 6, "x hand": 6, "hold": 5}
+  return "\n".join(_aligned(header, (
+      [r["setting"], f"{r['seed_index']:d}", f"{r['episodes']:d}", f"{r['first_500_mean_s']:.2f}",
+       f"{r['final_mean_s']:.2f}", f"{r['greedy_mean_s']:7.2f} ± {r['greedy_ci95_s']:5.2f}",
+       f"{r['hand_mean_s']:.2f}", f"{r['final_over_hand']:.2f}", f"{r['hold_fraction']:.0%}"]
+      for r in result["seeds"])))
 
 
 def table(result: dict) -> str:
   """A plain-text table of the settings: means over seeds with 95% intervals."""
-  lines = [f"{'setting':28s} {'seeds':>5s} {'final':>15s} {'greedy':>15s} {'x hand':>13s} "
-           f"{'p':>8s}"]
-  for r in result["summary"]:
-    lines.append(f"{r['setting']:28s} {r['seeds']:5d} {_pm(r['final_mean'], r['final_ci95']):>15s}"
-                 f" {_pm(r['greedy_mean'], r['greedy_ci95']):>15s} "
-                 f"{_pm(r['final_over_hand_mean'], r['final_over_hand_ci95'], ''):>13s} "
-                 f"{statistics.format_p(r['p_value']):>8s}")
+  header = {"setting": 28, "seeds": 5, "final": 15, "greedy": 15, "x hand": 13, "p": 8}
+  lines = _aligned(header, (
+      [r["setting"], f"{r['seeds']:d}", _pm(r["final_mean"], r["final_ci95"]),
+       _pm(r["greedy_mean"], r["greedy_ci95"]),
+       _pm(r["final_over_hand_mean"], r["final_over_hand_ci95"], ""),
+       statistics.format_p(r["p_value"])]
+      for r in result["summary"]))
   bench = "; ".join(f"{t}: " + ", ".join(f"{POLICIES.label(p)} {b['mean_s']:.2f} s"
                                           for p, b in by_policy.items())
                     for t, by_policy in result["benchmarks"].items())

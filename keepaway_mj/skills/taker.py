@@ -9,8 +9,8 @@ keeper: it stands between the ball and the keeper it is nearest to.
 "paper-2001", the 2001 paper's rule: every taker calls GoToBall and, on reaching the
 ball, holds it (with the same holdBall(0.3) as the framework's takers).
 
-In both, a taker that has lost the ball searches for it.  A strategy is a numba
-function with `framework_2005`'s signature.  To add one, register it in `TAKERS` and
+In both, a taker that has lost the ball searches for it (`play` sees to that).  A
+strategy is a numba function with `framework_2005`'s signature.  To add one, register it in `TAKERS` and
 give it its branch in `play`, both here; `Team(..., takers_strategy=name)` and the
 command line's `--takers-strategy` then offer it.
 """
@@ -70,14 +70,9 @@ def _hold_or_go(me, pos, vel, heading, keepers, c, out):
 
 @TAKERS.add("paper-2001", label="every taker goes to the ball (2001 paper)")
 @njit(cache=True)
-def paper_2001(me, pos, vel, ball_conf, heading, neck, keepers, c, out):
+def paper_2001(me, pos, vel, heading, neck, keepers, speed, c, out):
   """Fills `out` with taker object `me`'s command from its beliefs; returns its skill."""
-  mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
-  speed = math.sqrt(mvx * mvx + mvy * mvy)
-  if ball_conf < c.lost_confidence:
-    search_ball(heading, speed, c, out)
-    align_neck(neck, c, out)
-    return FIND_BALL
+  mx, my = pos[me, 0], pos[me, 1]
   skill = _hold_or_go(me, pos, vel, heading, keepers, c, out)
   neck_toward(heading, neck, speed, math.atan2(pos[0, 1] - my, pos[0, 0] - mx), c, out)
   return skill
@@ -85,14 +80,9 @@ def paper_2001(me, pos, vel, ball_conf, heading, neck, keepers, c, out):
 
 @TAKERS.add("framework-2005", label="nearest holds, second faces the ball, others mark (2005)")
 @njit(cache=True)
-def framework_2005(me, pos, vel, ball_conf, heading, neck, keepers, c, out):
+def framework_2005(me, pos, vel, heading, neck, keepers, speed, c, out):
   """Fills `out` with taker object `me`'s command from its beliefs; returns its skill."""
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
-  speed = math.sqrt(mvx * mvx + mvy * mvy)
-  if ball_conf < c.lost_confidence:
-    search_ball(heading, speed, c, out)
-    align_neck(neck, c, out)
-    return FIND_BALL
   bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
   takers_from = keepers + 1
   rank = rank_to_ball(pos, me, takers_from, pos.shape[0])
@@ -126,11 +116,18 @@ def number(name: str) -> int:
 
 @njit(cache=True)
 def play(strategy, me, pos, vel, ball_conf, heading, neck, keepers, c, out):
-  """Taker `me`'s command by strategy number `strategy`.
+  """Taker `me`'s command by strategy number `strategy`, which plays only while the
+  taker believes it knows where the ball is; else it searches for the ball.
 
   A branch per strategy, not a function argument: numba would spend about 4 µs a
   call resolving one, and caches no closure over one across processes.
   """
+  mvx, mvy = vel[me, 0], vel[me, 1]
+  speed = math.sqrt(mvx * mvx + mvy * mvy)
+  if ball_conf < c.lost_confidence:
+    search_ball(heading, speed, c, out)
+    align_neck(neck, c, out)
+    return FIND_BALL
   if strategy == 0:
-    return paper_2001(me, pos, vel, ball_conf, heading, neck, keepers, c, out)
-  return framework_2005(me, pos, vel, ball_conf, heading, neck, keepers, c, out)
+    return paper_2001(me, pos, vel, heading, neck, keepers, speed, c, out)
+  return framework_2005(me, pos, vel, heading, neck, keepers, speed, c, out)

@@ -60,6 +60,26 @@ def teams_in_range(positions, keepers, radius):
   return keeper_near, taker_near
 
 
+NOT_ENDED, OUT, TAKEN = 0, 1, 2
+END_REASONS = (None, "out", "taken")
+
+
+@njit(cache=True)
+def judge(positions, keepers, half, radius, taken_cycles, counter):
+  """`Referee`'s call on this cycle's positions, with its taken counter in `counter[0]`;
+  returns NOT_ENDED, OUT or TAKEN."""
+  if abs(positions[0, 0]) >= half or abs(positions[0, 1]) >= half:
+    return OUT
+  if counter[0] >= taken_cycles:
+    return TAKEN
+  keeper_near, taker_near = teams_in_range(positions, keepers, radius)
+  if taker_near:
+    counter[0] += 1
+  elif keeper_near:
+    counter[0] = 0
+  return NOT_ENDED
+
+
 class Referee:
   """The keepaway referee: ends an episode when the ball is out or taken.
 
@@ -72,21 +92,21 @@ class Referee:
 
   def __init__(self, keepers: int, region: float):
     self.keepers, self.half = keepers, region / 2
-    self.taken_counter = 0
+    self.radius, self.taken_cycles = params.KICKABLE_RADIUS, COACH.taken_cycles
+    self.counter = np.zeros(1, np.int64)      # an array, so that a kernel can count
+
+  @property
+  def taken_counter(self) -> int:
+    return int(self.counter[0])
+
+  @taken_counter.setter
+  def taken_counter(self, value: int) -> None:
+    self.counter[0] = value
 
   def reset(self) -> None:
-    self.taken_counter = 0
+    self.counter[0] = 0
 
   def __call__(self, positions: np.ndarray):
     """Judges this cycle from (1 + players, 2) positions; returns "out", "taken" or None."""
-    ball = positions[0]
-    if abs(ball[0]) >= self.half or abs(ball[1]) >= self.half:
-      return "out"
-    if self.taken_counter >= COACH.taken_cycles:
-      return "taken"
-    keeper_near, taker_near = teams_in_range(positions, self.keepers, params.KICKABLE_RADIUS)
-    if taker_near:
-      self.taken_counter += 1
-    elif keeper_near:
-      self.taken_counter = 0
-    return None
+    return END_REASONS[judge(positions, self.keepers, self.half, self.radius, self.taken_cycles,
+                             self.counter)]

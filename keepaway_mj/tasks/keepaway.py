@@ -19,6 +19,7 @@ from numba import njit
 
 from keepaway_mj import field, params
 from keepaway_mj.registry import Registry
+from keepaway_mj.tasks import coach
 from keepaway_mj.tasks.coach import CornerStart, Referee
 from keepaway_mj.tasks.physics import Physics
 from keepaway_mj.tasks.vision import VISIONS, observation_spec
@@ -57,6 +58,14 @@ def _all_valid(command, power, direction, neck):
   return True
 
 
+@njit(cache=True)
+def _judge(pos, heading, neck, headings, necks, keepers, half, radius, taken_cycles, counter):
+  """Keeps the headings and necks for the next episode's start; returns the referee's call."""
+  headings[:] = heading
+  necks[:] = neck
+  return coach.judge(pos, keepers, half, radius, taken_cycles, counter)
+
+
 class Keepaway(control.Task):
   """K keepers hold the ball in a square region against T takers, under the server's rules.
 
@@ -92,6 +101,10 @@ class Keepaway(control.Task):
     # face +x and takers −x, as the server sets the two sides up.
     self._headings = np.r_[np.zeros(keepers), np.full(takers, np.pi)]
     self._necks = np.zeros(self.players)
+    self._noise = np.empty(3 * self.players + 2)
+    r = self.referee
+    self._judging = (self._headings, self._necks, r.keepers, r.half, r.radius, r.taken_cycles,
+                     r.counter)
 
   def initialize_episode(self, physics):
     """The coach's reset: players in their corners, the ball at rest 4 m in from (−,−).
@@ -172,16 +185,17 @@ class Keepaway(control.Task):
   def before_step(self, action, physics):
     """Applies the players' commands, the speed caps and the movement and turn noise."""
     command, power, direction, neck = self.parse_action(action)   # before any draw
-    noise = self.random.random(3 * self.players + 2) if self.noise else _NO_NOISE
+    noise = self.random.random(out=self._noise) if self.noise else _NO_NOISE
     physics.apply_commands(command, power, direction, neck, noise)
 
   def after_step(self, physics):
-    """Runs the referee and the players' vision on the moved, collided state."""
+    """Runs the referee and the players' vision on the moved, collided state, as the
+    physics' step left it in its `state_buffers`."""
     self.cycle += 1
-    pos, vel, heading, neck = physics.state()
-    self._headings[:], self._necks[:] = heading, neck
-    self.end_reason = self.referee(pos)
-    if self.end_reason is None and self.cycle >= self.time_limit_cycles:
+    pos, vel, heading, neck = physics.state_buffers
+    ended = _judge(pos, heading, neck, *self._judging)
+    self.end_reason = coach.END_REASONS[ended]
+    if not ended and self.cycle >= self.time_limit_cycles:
       self.end_reason = "time"
     self._observation = self._vision.observe(self.cycle, pos, vel, heading, neck)
 

@@ -20,26 +20,55 @@ from keepaway_mj.tasks import actuation
 _PLAYER = re.compile(r"(keeper|taker)_\d+$")
 
 
+def layout_dtype(objects: int, players: int) -> np.dtype:
+  """One record of MuJoCo's index arrays and the state buffers.
+
+  A kernel takes it as one argument: numba unboxes a record in about 0.3 µs, and each
+  array argument costs about 65 ns, every cycle.
+  """
+  return np.dtype([
+      ("xy_qpos", np.int64, (objects, 2)), ("xy_dof", np.int64, (objects, 2)),
+      ("heading_qpos", np.int64, (players,)), ("neck_qpos", np.int64, (players,)),
+      ("decay", np.float64, (objects,)),
+      ("pos", np.float64, (objects, 2)), ("vel", np.float64, (objects, 2)),
+      ("heading", np.float64, (players,)), ("neck", np.float64, (players,))])
+
+
 @njit(cache=True)
-def _read_state(qpos, qvel, xy_qpos, xy_dof, heading_qpos, neck_qpos, decay, cycle_s, pos, vel,
-                heading, neck):
-  """Copies positions, stored velocities (m/cycle), headings and necks out of MuJoCo's arrays."""
-  for i in range(xy_qpos.shape[0]):
+def _read(qpos, qvel, s, cycle_s):
+  """Copies positions, stored velocities (m/cycle), headings and necks into record `s`."""
+  for i in range(s.xy_qpos.shape[0]):
     for k in range(2):
-      pos[i, k] = qpos[xy_qpos[i, k]]
-      vel[i, k] = qvel[xy_dof[i, k]] * cycle_s * decay[i]
-  for i in range(heading_qpos.shape[0]):
-    heading[i] = qpos[heading_qpos[i]]
-    neck[i] = qpos[neck_qpos[i]]
+      s.pos[i, k] = qpos[s.xy_qpos[i, k]]
+      s.vel[i, k] = qvel[s.xy_dof[i, k]] * cycle_s * s.decay[i]
+  for i in range(s.heading_qpos.shape[0]):
+    s.heading[i] = qpos[s.heading_qpos[i]]
+    s.neck[i] = qpos[s.neck_qpos[i]]
 
 
 @njit(cache=True)
-def _warned(warnings):
-  """Whether any of MuJoCo's warning counters is set (a third of `ndarray.any`'s cost)."""
+def _read_state(qpos, qvel, layout, cycle_s):
+  _read(qpos, qvel, layout[0], cycle_s)
+
+
+@njit(cache=True)
+def _collide(qpos, qvel, layout, bundle, warnings):
+  """The server's collisions after a step, then the state read out; returns (objects that
+  collided, whether any of MuJoCo's warning counters is set)."""
+  s = layout[0]
+  hits = actuation.collide(qpos, qvel, s.xy_qpos, s.xy_dof, bundle)
+  _read(qpos, qvel, s, bundle[0].cycle_s)
   for i in range(warnings.shape[0]):
     if warnings[i]:
-      return True
-  return False
+      return hits, True
+  return hits, False
+
+
+@njit(cache=True)
+def _apply_commands(command, power, direction, neck, qpos, qvel, layout, noise, bundle):
+  s = layout[0]
+  actuation.apply_commands(command, power, direction, neck, qpos, qvel, s.xy_qpos, s.xy_dof,
+                           s.heading_qpos, s.neck_qpos, noise, bundle)
 
 
 class Physics(engine.Physics):
@@ -60,19 +89,21 @@ class Physics(engine.Physics):
 
     xy = [(joint("ball_x"), joint("ball_y"))]
     xy += [(joint(f"{p}_x"), joint(f"{p}_y")) for p in self.player_names]
-    self._xy_qpos = model.jnt_qposadr[np.array(xy)]
-    self._xy_dof = model.jnt_dofadr[np.array(xy)]
-    self._heading_qpos = model.jnt_qposadr[np.array([joint(f"{p}_heading")
-                                                     for p in self.player_names])]
-    self._neck_qpos = model.jnt_qposadr[np.array([joint(f"{p}_neck") for p in self.player_names])]
+    self.layout = np.zeros(1, layout_dtype(self.players + 1, self.players))
+    s = self.layout[0]
+    s["xy_qpos"] = model.jnt_qposadr[np.array(xy)]
+    s["xy_dof"] = model.jnt_dofadr[np.array(xy)]
+    s["heading_qpos"] = model.jnt_qposadr[[joint(f"{p}_heading") for p in self.player_names]]
+    s["neck_qpos"] = model.jnt_qposadr[[joint(f"{p}_neck") for p in self.player_names]]
+    # qvel holds the velocity before the decay; the server reports it after.
+    s["decay"] = [params.BALL.decay] + [params.PLAYER.decay] * self.players
+    self._xy_qpos, self._xy_dof = s["xy_qpos"], s["xy_dof"]
+    self._heading_qpos, self._neck_qpos, self._decay = s["heading_qpos"], s["neck_qpos"], s["decay"]
+    self.state_buffers = (s["pos"], s["vel"], s["heading"], s["neck"])
     self._mj_model, self._mj_data = model, self.data.ptr
     # Views of MjData's buffers, which live as long as the data: no lookup per cycle.
     self._qpos, self._qvel = self._mj_data.qpos, self._mj_data.qvel
-    self._state = (np.zeros((self.players + 1, 2)), np.zeros((self.players + 1, 2)),
-                   np.zeros(self.players), np.zeros(self.players))
     self._cycle_s = params.TIMING.cycle_s
-    # qvel holds the velocity before the decay; the server reports it after.
-    self._decay = np.array([params.BALL.decay] + [params.PLAYER.decay] * self.players)
     self.constants = constants.make(self._region(model))
     self.collisions = 0
 
@@ -89,15 +120,16 @@ class Physics(engine.Physics):
   def step(self, nstep: int = 1) -> None:
     """One server cycle per `nstep`: one Euler `mj_step`, then the server's collisions.
 
-    Like dm_control's, it raises PhysicsError once MuJoCo has warned (warnings count
-    from the last reset), but with one array test instead of three.
+    It leaves the state in `state_buffers`, as `state()` reads it.  Like dm_control's,
+    it raises PhysicsError once MuJoCo has warned (warnings count from the last reset),
+    but tested in the collisions' kernel.
     """
-    model, data = self._mj_model, self._mj_data
+    model, data, warned = self._mj_model, self._mj_data, False
     for _ in range(nstep):
       mujoco.mj_step(model, data)
-      self.collisions = actuation.collide(self._qpos, self._qvel, self._xy_qpos, self._xy_dof,
-                                          self.constants)
-    if _warned(self._warnings):
+      self.collisions, warned = _collide(self._qpos, self._qvel, self.layout, self.constants,
+                                         self._warnings)
+    if warned:
       names = [w for w, n in zip(mujoco.mjtWarning.__members__, self._warnings) if n]
       message = f"MuJoCo warned: {', '.join(names)}"
       if self._warnings_cause_exception:
@@ -105,11 +137,11 @@ class Physics(engine.Physics):
       logging.warning(message)
 
   def state(self):
-    """(positions, velocities, headings, necks) as `positions()` etc. give them, in buffers
-    reused by the next call: the per-cycle path reads the state once, cheaply."""
-    _read_state(self._qpos, self._qvel, self._xy_qpos, self._xy_dof, self._heading_qpos,
-                self._neck_qpos, self._decay, self._cycle_s, *self._state)
-    return self._state
+    """(positions, velocities, headings, necks) as `positions()` etc. give them, read into
+    `state_buffers`, which the next call or step overwrites: the per-cycle path reads the
+    state once, cheaply."""
+    _read_state(self._qpos, self._qvel, self.layout, self._cycle_s)
+    return self.state_buffers
 
   def positions(self) -> np.ndarray:
     """(1 + players, 2) world positions: the ball, then each player."""
@@ -145,6 +177,5 @@ class Physics(engine.Physics):
 
   def apply_commands(self, command, power, direction, neck, noise) -> None:
     """Applies one cycle's checked commands (see `actuation.apply_commands`)."""
-    actuation.apply_commands(command, power, direction, neck, self._qpos, self._qvel,
-                             self._xy_qpos, self._xy_dof, self._heading_qpos, self._neck_qpos,
-                             noise, self.constants)
+    _apply_commands(command, power, direction, neck, self._qpos, self._qvel, self.layout, noise,
+                    self.constants)

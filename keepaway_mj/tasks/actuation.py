@@ -107,6 +107,21 @@ def apply_commands(command, power, direction, neck_moment, qpos, qvel, xy_qpos, 
 
 
 @njit(cache=True)
+def _overlapping(qpos, xy_qpos, c):
+  """Whether any ball–player or player–player pair overlaps."""
+  n = xy_qpos.shape[0]
+  for a in range(n):
+    ra = c.ball_radius if a == 0 else c.player_radius
+    for b in range(max(a + 1, 1), n):
+      reach = ra + c.player_radius
+      dx = qpos[xy_qpos[b, 0]] - qpos[xy_qpos[a, 0]]
+      dy = qpos[xy_qpos[b, 1]] - qpos[xy_qpos[a, 1]]
+      if not dx * dx + dy * dy >= reach * reach:     # as `collide` tests it, NaN overlapping
+        return True
+  return False
+
+
+@njit(cache=True)
 def collide(qpos, qvel, xy_qpos, xy_dof, bundle):
   """The server's collisions on the moved objects, in place; returns how many objects collided.
 
@@ -118,6 +133,8 @@ def collide(qpos, qvel, xy_qpos, xy_dof, bundle):
   """
   c = bundle[0]
   n = xy_qpos.shape[0]
+  if not _overlapping(qpos, xy_qpos, c):
+    return 0            # the usual cycle: skips the allocations below
   x, y = np.empty(n), np.empty(n)
   for k in range(n):
     x[k], y[k] = qpos[xy_qpos[k, 0]], qpos[xy_qpos[k, 1]]

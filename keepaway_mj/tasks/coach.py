@@ -27,22 +27,22 @@ class CornerStart:
 
   def __call__(self, rng: np.random.Generator) -> np.ndarray:
     """Returns the positions (1 + players, 2) of the ball and every player."""
-    positions = np.empty((1 + self.keepers + self.takers, 2))
+    keepers = self.keepers
+    positions = np.empty((1 + keepers + self.takers, 2))
     positions[0] = KEEPER_CORNERS[0] * (self.half - COACH.ball_inset * self.scale)
-    turn = int(rng.integers(self.keepers))
-    for i in range(self.keepers):
+    turn = int(rng.integers(keepers))
+    # Two draws a player, in order, all at once: `uniform(low, high)` is low + (high −
+    # low)·random(), so these are the very numbers a `uniform` call per player gives.
+    u = rng.random((keepers + self.takers, 2))
+    inward = self.half - COACH.start_jitter * self.scale * u     # 0–3 m (scaled) in
+    for i in range(keepers):
       if turn < len(KEEPER_CORNERS):
-        positions[1 + i] = self._inward(KEEPER_CORNERS[turn], rng)
+        positions[1 + i] = KEEPER_CORNERS[turn] * inward[i]
       else:
-        positions[1 + i] = rng.uniform(-1.0, 1.0, 2) * COACH.centre_jitter * self.scale
-      turn = (turn + 1) % self.keepers
-    for j in range(self.takers):
-      positions[1 + self.keepers + j] = self._inward(TAKER_CORNER, rng)
+        positions[1 + i] = (-1.0 + 2.0 * u[i]) * COACH.centre_jitter * self.scale
+      turn = (turn + 1) % keepers
+    positions[1 + keepers:] = TAKER_CORNER * inward[keepers:]
     return positions
-
-  def _inward(self, corner, rng):
-    """A point 0–3 m (scaled) in from `corner` along each axis."""
-    return corner * (self.half - rng.uniform(0.0, COACH.start_jitter * self.scale, 2))
 
 
 @njit(cache=True)

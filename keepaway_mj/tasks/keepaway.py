@@ -12,6 +12,7 @@ import numbers
 from collections.abc import Mapping
 
 import dm_env
+import mujoco
 import numpy as np
 from dm_control.rl import control
 from dm_env import specs
@@ -239,6 +240,20 @@ def no_op(players: int) -> dict:
 
 class Environment(control.Environment):
   """`control.Environment` with a per-player reward spec and actions always checked."""
+
+  def reset(self):
+    """`control.Environment.reset` with one forward pass, not two: the one it makes before
+    the coach places everyone is recomputed by the one after."""
+    self._reset_next_step = False
+    self._step_count = 0
+    physics = self._physics
+    mujoco.mj_resetData(physics.model.ptr, physics.data.ptr)
+    self._task.initialize_episode(physics)
+    physics.after_reset()
+    observation = self._task.get_observation(physics)
+    if self._flat_observation:
+      observation = control.flatten_observation(observation)
+    return dm_env.TimeStep(dm_env.StepType.FIRST, None, None, observation)
 
   def step(self, action):
     """`control.Environment.step`, in one call: this runs every cycle."""

@@ -136,6 +136,11 @@ class Physics(engine.Physics):
         raise control.PhysicsError(message)
       logging.warning(message)
 
+  def after_reset(self):
+    """dm_control's forward pass after a reset, checked for warnings, without disabling
+    actuation: the model has no actuators, and the context managers cost more than the pass."""
+    self.forward()
+
   def state(self):
     """(positions, velocities, headings, necks) as `positions()` etc. give them, read into
     `state_buffers`, which the next call or step overwrites: the per-cycle path reads the

@@ -140,6 +140,25 @@ def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, takers_st
 
 
 @njit(cache=True)
+def _plan(visible, obs_pos, obs_vel, age, heading, neck, keepers, takers_strategy, memory, world,
+          bundle):
+  """`team_cycle` on the team's and the world model's records."""
+  m, w = memory[0], world[0]
+  return team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, takers_strategy,
+                    m.passing_to, bundle, w.position, w.velocity, w.confidence, w.kicked, m.modes,
+                    m.rows, m.states, m.teammates, m.command, m.power, m.direction, m.neck)
+
+
+@njit(cache=True)
+def _carry_out(i, action, heading, neck, keepers, memory, world, bundle):
+  """`possession_command` on the team's and the world model's records."""
+  m, w = memory[0], world[0]
+  return possession_command(i, action, m.teammates, w.position, w.velocity, w.confidence, heading,
+                            neck, keepers, m.passing_to, bundle, m.rows, w.kicked, m.command,
+                            m.power, m.direction, m.neck)
+
+
+@njit(cache=True)
 def possession_command(i, action, teammates, belief_pos, belief_vel, confidence, heading, neck,
                        keepers, passing_to, bundle, rows, kicked, command, power, direction,
                        neck_out):
@@ -205,13 +224,20 @@ class Team:
     players = keepers + takers
     self.c = constants.make(region)
     self.world = worldmodel.WorldModel(players)
-    self.modes = np.zeros(players, np.int64)
-    self.rows = np.zeros((players, 4))
-    self.passing_to = np.full(keepers, -1, np.int64)
-    self.states = np.zeros((keepers, state_variables_count(keepers, takers)))
-    self.teammates = np.zeros((keepers, keepers - 1), np.int64)
-    self.action = {"command": np.zeros(players, np.int64), "power": np.zeros(players),
-                   "direction": np.zeros(players), "neck": np.zeros(players)}
+    # The team's arrays, as one record: the kernels take it in one argument.
+    self.memory = np.zeros(1, [
+        ("modes", np.int64, (players,)), ("rows", np.float64, (players, 4)),
+        ("passing_to", np.int64, (keepers,)),
+        ("states", np.float64, (keepers, state_variables_count(keepers, takers))),
+        ("teammates", np.int64, (keepers, keepers - 1)),
+        ("command", np.int64, (players,)), ("power", np.float64, (players,)),
+        ("direction", np.float64, (players,)), ("neck", np.float64, (players,))])
+    m = self.memory[0]
+    self.modes, self.rows, self.passing_to = m["modes"], m["rows"], m["passing_to"]
+    self.states, self.teammates = m["states"], m["teammates"]
+    self.passing_to[:] = -1
+    self.action = {"command": m["command"], "power": m["power"], "direction": m["direction"],
+                   "neck": m["neck"]}
 
   def reset(self) -> None:
     """Forgets any pass under way and every belief, for a new episode."""
@@ -224,13 +250,10 @@ class Team:
     Their state variables are in `states[i]`; each needs `carry_out(i, action)`, and
     then `send()` gives the action for `env.step`.
     """
-    world, a = self.world, self.action
     self._heading, self._neck = observation["self_heading"], observation["self_neck"]
-    deciding = team_cycle(
-        observation["visible"], observation["position"], observation["velocity"],
-        observation["age"], self._heading, self._neck, self.keepers, self._takers,
-        self.passing_to, self.c, world.position, world.velocity, world.confidence, world.kicked, self.modes, self.rows,
-        self.states, self.teammates, a["command"], a["power"], a["direction"], a["neck"])
+    deciding = _plan(observation["visible"], observation["position"], observation["velocity"],
+                     observation["age"], self._heading, self._neck, self.keepers, self._takers,
+                     self.memory, self.world.record, self.c)
     if not deciding:
       return []
     return [i for i in range(self.keepers) if self.modes[i] == DECIDE]
@@ -246,12 +269,8 @@ class Team:
         0 <= action < self.keepers):
       raise ValueError(f"a decision must be an integer action 0 (hold) .. {self.keepers - 1} "
                        f"(pass to the k-th nearest teammate), got {action!r}")
-    world, a = self.world, self.action
-    self.modes[i] = possession_command(i, int(action), self.teammates, world.position,
-                                       world.velocity, world.confidence, self._heading,
-                                       self._neck, self.keepers, self.passing_to, self.c,
-                                       self.rows, world.kicked,
-                                       a["command"], a["power"], a["direction"], a["neck"])
+    self.modes[i] = _carry_out(i, int(action), self._heading, self._neck, self.keepers,
+                               self.memory, self.world.record, self.c)
 
   def send(self) -> dict:
     """This cycle's action for `env.step`, once every decision is carried out."""

@@ -107,10 +107,15 @@ class WorldModel:
   """Beliefs of every agent: position, velocity (agents, objects, 2) and confidence."""
 
   def __init__(self, agents: int):
-    self.position = np.zeros((agents, agents + 1, 2))
-    self.velocity = np.zeros((agents, agents + 1, 2))
-    self.confidence = np.zeros((agents, agents + 1))
-    self.kicked = np.zeros((agents, 2))
+    objects = agents + 1
+    # One record, so that the team's kernel takes all four in one argument.
+    self.record = np.zeros(1, [("position", np.float64, (agents, objects, 2)),
+                               ("velocity", np.float64, (agents, objects, 2)),
+                               ("confidence", np.float64, (agents, objects)),
+                               ("kicked", np.float64, (agents, 2))])
+    beliefs = self.record[0]
+    self.position, self.velocity = beliefs["position"], beliefs["velocity"]
+    self.confidence, self.kicked = beliefs["confidence"], beliefs["kicked"]
 
   def reset(self) -> None:
     """Forgets everything, for a new episode."""

@@ -6,13 +6,15 @@ into a kernel would outlive an edit of params.py; passing the numbers in avoids
 that).  Units: m, m/cycle, m/cycle², radians.
 
 `make` returns a one-element structured array: numba unboxes it in about 0.3 µs,
-against about 4 µs for a NamedTuple of this size, and the kernels run every cycle.
+against about 4 µs for a NamedTuple of this size, and the kernels run every cycle; every
+bundle shares one dtype object, as numba needs for that speed (see `_dtype`).
 A kernel called from Python takes the array and reads its record `c = bundle[0]`;
 kernels called from kernels take the record.  Python reads a value as
 `bundle["name"][0]`.
 """
 
 import dataclasses
+import functools
 import math
 from typing import NamedTuple
 
@@ -83,9 +85,15 @@ class Constants(NamedTuple):
 def make(region: float = params.COACH.region) -> np.ndarray:
   """The constants for a square region of side `region` metres, as a (1,) structured array."""
   values = _values(region)
-  dtype = np.dtype([(name, np.int64 if isinstance(v, int) else np.float64)
-                    for name, v in zip(Constants._fields, values)])
-  return np.array([tuple(values)], dtype)
+  return np.array([tuple(values)], _dtype(tuple(isinstance(v, int) for v in values)))
+
+
+@functools.cache
+def _dtype(integers: tuple) -> np.dtype:
+  """One dtype object for every bundle.  numba's dispatcher knows a record dtype it has seen
+  by identity; an equal dtype in a new object costs it a 2 µs comparison on every call."""
+  return np.dtype([(name, np.int64 if integer else np.float64)
+                   for name, integer in zip(Constants._fields, integers)])
 
 
 def _values(region: float) -> Constants:

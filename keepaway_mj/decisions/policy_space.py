@@ -10,6 +10,7 @@ judges all of this from its own world model.  Every player sends one command row
 [command, power, direction, neck] a cycle, as the task takes it.
 """
 
+import functools
 import math
 from typing import NamedTuple
 
@@ -196,6 +197,20 @@ def send_row(i, rows, belief_pos, heading, c, kicked, command, power, direction,
   power[i], direction[i], neck[i] = rows[i, 1], rows[i, 2], rows[i, 3]
 
 
+@functools.cache
+def _memory_dtype(keepers: int, takers: int) -> np.dtype:
+  """The team's record; one dtype object per size, as numba knows a record dtype by identity
+  (see `constants._dtype`)."""
+  players = keepers + takers
+  return np.dtype([
+      ("modes", np.int64, (players,)), ("rows", np.float64, (players, 4)),
+      ("passing_to", np.int64, (keepers,)),
+      ("states", np.float64, (keepers, state_variables_count(keepers, takers))),
+      ("teammates", np.int64, (keepers, keepers - 1)),
+      ("command", np.int64, (players,)), ("power", np.float64, (players,)),
+      ("direction", np.float64, (players,)), ("neck", np.float64, (players,))])
+
+
 class Decision(NamedTuple):
   """One decision step: which forward, its state variables, the action, the cycle."""
 
@@ -225,13 +240,7 @@ class Team:
     self.c = constants.make(region)
     self.world = worldmodel.WorldModel(players)
     # The team's arrays, as one record: the kernels take it in one argument.
-    self.memory = np.zeros(1, [
-        ("modes", np.int64, (players,)), ("rows", np.float64, (players, 4)),
-        ("passing_to", np.int64, (keepers,)),
-        ("states", np.float64, (keepers, state_variables_count(keepers, takers))),
-        ("teammates", np.int64, (keepers, keepers - 1)),
-        ("command", np.int64, (players,)), ("power", np.float64, (players,)),
-        ("direction", np.float64, (players,)), ("neck", np.float64, (players,))])
+    self.memory = np.zeros(1, _memory_dtype(keepers, takers))
     m = self.memory[0]
     self.modes, self.rows, self.passing_to = m["modes"], m["rows"], m["passing_to"]
     self.states, self.teammates = m["states"], m["teammates"]

@@ -9,6 +9,7 @@ every cycle.  Confidence is 1 − age/100 (age in cycles since last seen).  With
 vision everything is seen every cycle, so the beliefs are the exact state.
 """
 
+import functools
 import math
 
 import numpy as np
@@ -103,16 +104,22 @@ def own_kick(me, pos, heading, row, c, kicked_out):
   kicked_out[0], kicked_out[1] = a * math.cos(angle), a * math.sin(angle)
 
 
+@functools.cache
+def _beliefs_dtype(agents: int) -> np.dtype:
+  """One dtype object per size: numba knows a record dtype by identity (`constants._dtype`)."""
+  objects = agents + 1
+  return np.dtype([("position", np.float64, (agents, objects, 2)),
+                   ("velocity", np.float64, (agents, objects, 2)),
+                   ("confidence", np.float64, (agents, objects)),
+                   ("kicked", np.float64, (agents, 2))])
+
+
 class WorldModel:
   """Beliefs of every agent: position, velocity (agents, objects, 2) and confidence."""
 
   def __init__(self, agents: int):
-    objects = agents + 1
     # One record, so that the team's kernel takes all four in one argument.
-    self.record = np.zeros(1, [("position", np.float64, (agents, objects, 2)),
-                               ("velocity", np.float64, (agents, objects, 2)),
-                               ("confidence", np.float64, (agents, objects)),
-                               ("kicked", np.float64, (agents, 2))])
+    self.record = np.zeros(1, _beliefs_dtype(agents))
     beliefs = self.record[0]
     self.position, self.velocity = beliefs["position"], beliefs["velocity"]
     self.confidence, self.kicked = beliefs["confidence"], beliefs["kicked"]

@@ -5,6 +5,7 @@ player i.  Positions are metres, velocities m/cycle (the server's stored velocit
 after the decay, as sense_body reports it), headings and necks radians.
 """
 
+import functools
 import logging
 import re
 
@@ -20,11 +21,13 @@ from keepaway_mj.tasks import actuation
 _PLAYER = re.compile(r"(keeper|taker)_\d+$")
 
 
+@functools.cache
 def layout_dtype(objects: int, players: int) -> np.dtype:
   """One record of MuJoCo's index arrays and the state buffers.
 
   A kernel takes it as one argument: numba unboxes a record in about 0.3 µs, and each
-  array argument costs about 65 ns, every cycle.
+  array argument costs about 65 ns, every cycle.  One dtype object per size, as numba
+  knows a record dtype by identity (see `constants._dtype`).
   """
   return np.dtype([
       ("xy_qpos", np.int64, (objects, 2)), ("xy_dof", np.int64, (objects, 2)),

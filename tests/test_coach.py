@@ -7,6 +7,7 @@ import pytest
 
 from conftest import TURN, idle, place, spread_out
 from keepaway_mj import params, tasks
+from keepaway_mj.tasks.coach import CornerStart
 
 # The keepers' corners in rotation order, then the takers' corner.
 KEEPER_CORNERS = np.array([(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0)])
@@ -64,6 +65,32 @@ def test_start_positions_follow_the_referee_scaled(name, keepers, takers, region
   if keepers > 3:
     centres = np.array(centres)
     assert centres.min() < -0.95 * centre and centres.max() > 0.95 * centre
+
+
+def server_start(rng, keepers, takers, region):
+  """The referee's reset as the server writes it: one uniform draw pair per player, in order."""
+  half, scale = region / 2, region / 20.0
+  positions = [KEEPER_CORNERS[0] * (half - 4.0 * scale)]
+  turn = int(rng.integers(keepers))
+  for _ in range(keepers):
+    if turn < 3:
+      positions.append(KEEPER_CORNERS[turn] * (half - rng.uniform(0.0, 3.0 * scale, 2)))
+    else:
+      positions.append(rng.uniform(-1.0, 1.0, 2) * 1.0 * scale)
+    turn = (turn + 1) % keepers
+  for _ in range(takers):
+    positions.append(TAKER_CORNER * (half - rng.uniform(0.0, 3.0 * scale, 2)))
+  return np.array(positions)
+
+
+@pytest.mark.parametrize("keepers,takers,region", [(3, 2, 20.0), (4, 3, 25.0), (5, 4, 30.0)])
+def test_the_start_takes_the_servers_draws_in_the_servers_order(keepers, takers, region):
+  # The coach draws all players' offsets at once; the numbers must stay the per-player ones.
+  start = CornerStart(keepers, takers, region)
+  ours, theirs = np.random.default_rng(11), np.random.default_rng(11)
+  for _ in range(30):
+    assert np.array_equal(start(ours), server_start(theirs, keepers, takers, region))
+  assert ours.bit_generator.state == theirs.bit_generator.state
 
 
 def test_extra_keepers_in_5v4_start_near_the_centre():

@@ -92,3 +92,17 @@ def test_successive_episodes_differ():
   first = env.reset()
   second = env.reset()
   assert not np.array_equal(first.observation["position"], second.observation["position"])
+
+
+def test_kernel_records_of_one_size_share_one_dtype_object():
+  # numba's dispatcher knows a record dtype by identity: an equal dtype in another object
+  # costs a 2 µs comparison on every kernel call, more than most kernels' work.
+  from keepaway_mj import constants
+  from keepaway_mj.decisions.policy_space import Team
+  a, b = tasks.load(seed=0), tasks.load(region=25.0, seed=1)
+  team_a, team_b = Team(3, 2, 20.0, None), Team(3, 2, 25.0, None)
+  assert constants.make(20.0).dtype is constants.make(25.0).dtype is a.physics.constants.dtype
+  assert team_a.c.dtype is a.physics.constants.dtype
+  assert a.physics.layout.dtype is b.physics.layout.dtype
+  assert team_a.memory.dtype is team_b.memory.dtype
+  assert team_a.world.record.dtype is team_b.world.record.dtype

@@ -87,7 +87,8 @@ class Referee:
   episode; else a taken counter that has reached 4 ends it; else the counter rises if
   any taker is within the kickable radius of the ball, resets to 0 if only keepers
   are, and holds if nobody is.  So a taken episode ends in the cycle after the
-  counter reaches 4, as in `KeepawayRef::analyse`.
+  counter reaches 4, as in `KeepawayRef::analyse`.  The task calls `judge` on its
+  numbers inside the kernel that ends each cycle.
   """
 
   def __init__(self, keepers: int, region: float):
@@ -105,8 +106,3 @@ class Referee:
 
   def reset(self) -> None:
     self.counter[0] = 0
-
-  def __call__(self, positions: np.ndarray):
-    """Judges this cycle from (1 + players, 2) positions; returns "out", "taken" or None."""
-    return END_REASONS[judge(positions, self.keepers, self.half, self.radius, self.taken_cycles,
-                             self.counter)]

@@ -102,8 +102,9 @@ class Keepaway(control.Task):
     # face +x and takers −x, as the server sets the two sides up.
     self._headings = np.r_[np.zeros(keepers), np.full(takers, np.pi)]
     self._necks = np.zeros(self.players)
-    self._noise = np.empty(3 * self.players + 2)
+    self._noise = np.empty(3 * self.players + 2)      # each cycle's draws; the kernel reads them
     r = self.referee
+    # `_judge`'s arguments after the state, gathered once: this runs every cycle.
     self._judging = (self._headings, self._necks, r.keepers, r.half, r.radius, r.taken_cycles,
                      r.counter)
 

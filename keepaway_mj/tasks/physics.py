@@ -157,7 +157,7 @@ class Physics(engine.Physics):
 
   def velocities(self) -> np.ndarray:
     """(1 + players, 2) stored velocities in m/cycle, after the decay, as sense_body reports."""
-    # The same product, in the same order, as `_read_state`: the two agree to the bit.
+    # The same product, in the same order, as `_read`: the two agree to the bit.
     return self._mj_data.qvel[self._xy_dof] * self._cycle_s * self._decay[:, None]
 
   def headings(self) -> np.ndarray:

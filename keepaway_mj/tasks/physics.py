@@ -51,6 +51,7 @@ def _read(qpos, qvel, s, cycle_s):
 
 @njit(cache=True)
 def _read_state(qpos, qvel, layout, cycle_s):
+  """`_read` into the layout's record."""
   _read(qpos, qvel, layout[0], cycle_s)
 
 
@@ -69,6 +70,7 @@ def _collide(qpos, qvel, layout, bundle, warnings):
 
 @njit(cache=True)
 def _apply_commands(command, power, direction, neck, qpos, qvel, layout, noise, bundle):
+  """`actuation.apply_commands` with the layout's index arrays."""
   s = layout[0]
   actuation.apply_commands(command, power, direction, neck, qpos, qvel, s.xy_qpos, s.xy_dof,
                            s.heading_qpos, s.neck_qpos, noise, bundle)
@@ -101,7 +103,8 @@ class Physics(engine.Physics):
     # qvel holds the velocity before the decay; the server reports it after.
     s["decay"] = [params.BALL.decay] + [params.PLAYER.decay] * self.players
     self._xy_qpos, self._xy_dof = s["xy_qpos"], s["xy_dof"]
-    self._heading_qpos, self._neck_qpos, self._decay = s["heading_qpos"], s["neck_qpos"], s["decay"]
+    self._heading_qpos, self._neck_qpos = s["heading_qpos"], s["neck_qpos"]
+    self._decay = s["decay"]
     self.state_buffers = (s["pos"], s["vel"], s["heading"], s["neck"])
     self._mj_model, self._mj_data = model, self.data.ptr
     # Views of MjData's buffers, which live as long as the data: no lookup per cycle.

@@ -27,22 +27,22 @@ class CornerStart:
 
   def __call__(self, rng: np.random.Generator) -> np.ndarray:
     """Returns the positions (1 + players, 2) of the ball and every player."""
-    positions = np.empty((1 + self.keepers + self.takers, 2))
+    keepers = self.keepers
+    positions = np.empty((1 + keepers + self.takers, 2))
     positions[0] = KEEPER_CORNERS[0] * (self.half - COACH.ball_inset * self.scale)
-    turn = int(rng.integers(self.keepers))
-    for i in range(self.keepers):
+    turn = int(rng.integers(keepers))
+    # Two draws a player, in order, all at once: `uniform(low, high)` is low + (high −
+    # low)·random(), so these are the very numbers a `uniform` call per player gives.
+    u = rng.random((keepers + self.takers, 2))
+    inward = self.half - COACH.start_jitter * self.scale * u     # 0–3 m (scaled) in
+    for i in range(keepers):
       if turn < len(KEEPER_CORNERS):
-        positions[1 + i] = self._inward(KEEPER_CORNERS[turn], rng)
+        positions[1 + i] = KEEPER_CORNERS[turn] * inward[i]
       else:
-        positions[1 + i] = rng.uniform(-1.0, 1.0, 2) * COACH.centre_jitter * self.scale
-      turn = (turn + 1) % self.keepers
-    for j in range(self.takers):
-      positions[1 + self.keepers + j] = self._inward(TAKER_CORNER, rng)
+        positions[1 + i] = (-1.0 + 2.0 * u[i]) * COACH.centre_jitter * self.scale
+      turn = (turn + 1) % keepers
+    positions[1 + keepers:] = TAKER_CORNER * inward[keepers:]
     return positions
-
-  def _inward(self, corner, rng):
-    """A point 0–3 m (scaled) in from `corner` along each axis."""
-    return corner * (self.half - rng.uniform(0.0, COACH.start_jitter * self.scale, 2))
 
 
 @njit(cache=True)
@@ -60,6 +60,26 @@ def teams_in_range(positions, keepers, radius):
   return keeper_near, taker_near
 
 
+NOT_ENDED, OUT, TAKEN = 0, 1, 2
+END_REASONS = (None, "out", "taken")
+
+
+@njit(cache=True)
+def judge(positions, keepers, half, radius, taken_cycles, counter):
+  """`Referee`'s call on this cycle's positions, with its taken counter in `counter[0]`;
+  returns NOT_ENDED, OUT or TAKEN."""
+  if abs(positions[0, 0]) >= half or abs(positions[0, 1]) >= half:
+    return OUT
+  if counter[0] >= taken_cycles:
+    return TAKEN
+  keeper_near, taker_near = teams_in_range(positions, keepers, radius)
+  if taker_near:
+    counter[0] += 1
+  elif keeper_near:
+    counter[0] = 0
+  return NOT_ENDED
+
+
 class Referee:
   """The keepaway referee: ends an episode when the ball is out or taken.
 
@@ -67,26 +87,22 @@ class Referee:
   episode; else a taken counter that has reached 4 ends it; else the counter rises if
   any taker is within the kickable radius of the ball, resets to 0 if only keepers
   are, and holds if nobody is.  So a taken episode ends in the cycle after the
-  counter reaches 4, as in `KeepawayRef::analyse`.
+  counter reaches 4, as in `KeepawayRef::analyse`.  The task calls `judge` on its
+  numbers inside the kernel that ends each cycle.
   """
 
   def __init__(self, keepers: int, region: float):
     self.keepers, self.half = keepers, region / 2
-    self.taken_counter = 0
+    self.radius, self.taken_cycles = params.KICKABLE_RADIUS, COACH.taken_cycles
+    self.counter = np.zeros(1, np.int64)      # an array, so that a kernel can count
+
+  @property
+  def taken_counter(self) -> int:
+    return int(self.counter[0])
+
+  @taken_counter.setter
+  def taken_counter(self, value: int) -> None:
+    self.counter[0] = value
 
   def reset(self) -> None:
-    self.taken_counter = 0
-
-  def __call__(self, positions: np.ndarray):
-    """Judges this cycle from (1 + players, 2) positions; returns "out", "taken" or None."""
-    ball = positions[0]
-    if abs(ball[0]) >= self.half or abs(ball[1]) >= self.half:
-      return "out"
-    if self.taken_counter >= COACH.taken_cycles:
-      return "taken"
-    keeper_near, taker_near = teams_in_range(positions, self.keepers, params.KICKABLE_RADIUS)
-    if taker_near:
-      self.taken_counter += 1
-    elif keeper_near:
-      self.taken_counter = 0
-    return None
+    self.counter[0] = 0

@@ -33,8 +33,8 @@ from keepaway_mj.skills.taker import nearest
 
 
 @njit(cache=True)
-def keeper_command(me, pos, vel, conf, heading, neck, keepers, passing_to, c, out):
-  """Fills `out` with keeper object `me`'s command from its beliefs; returns its skill.
+def forward_command(me, pos, vel, conf, heading, neck, keepers, passing_to, c, out):
+  """Figure 2 for one forward, keeper object `me`: fills `out`; returns its skill.
 
   `passing_to` holds the target object of a pass under way, or −1; it is cleared
   once the ball is out of the passer's reach.  Teammates' headings are not in the
@@ -128,7 +128,7 @@ def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, takers_st
     pos, vel = belief_pos[i], belief_vel[i]
     rows[i, :] = 0.0
     if i < keepers:
-      modes[i] = keeper_command(me, pos, vel, confidence[i], heading[i], neck[i], keepers,
+      modes[i] = forward_command(me, pos, vel, confidence[i], heading[i], neck[i], keepers,
                                 passing_to, c, rows[i])
       if modes[i] == DECIDE:
         states[i], teammates[i] = state_variables(pos, me, keepers)

@@ -205,3 +205,18 @@ def test_numpy_numbers_work_wherever_python_ones_do():
     KeepawayEnv().reset(seed=np.float64(1.0))
   with pytest.raises(ValueError, match="vision"):
     KeepawayEnv(vision=["full"])
+
+
+def test_the_takers_strategy_is_chosen_by_name():
+  # The same seeds and decisions against the 2001 takers play other episodes.
+  def trace(strategy):
+    env = KeepawayEnv(takers_strategy=strategy)
+    return [play(env, seed)[3] for seed in range(3)]
+
+  default, paper = trace("framework-2005"), trace("paper-2001")
+  assert all(np.array_equal(a, b) for a, b in zip(default, trace("framework-2005")))
+  assert not all(a.shape == b.shape and np.array_equal(a, b) for a, b in zip(default, paper))
+  assert gymnasium.make("keepaway_mj/Keepaway-v0", takers_strategy="paper-2001").unwrapped.team \
+      .takers_strategy == "paper-2001"
+  with pytest.raises(ValueError, match="unknown taker strategy"):
+    KeepawayEnv(takers_strategy="zone")

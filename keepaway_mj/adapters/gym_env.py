@@ -16,6 +16,7 @@ Ending: terminated when the ball is taken or out, truncated at the time limit.
 Info: `forward` (int: the deciding forward, at the end the last one that decided),
 `cycles` (int, since the episode began) and `end_reason` (str: "" during play, then
 "taken", "out" or "time").  Each key keeps its type, as vector envs need.
+The takers play `takers_strategy` (a name in `keepaway_mj.skills.taker.TAKERS`).
 Rendering: render_mode="rgb_array" gives the field through the overhead camera
 (needs MUJOCO_GL=egl or osmesa; see `keepaway_mj.views.frames`).
 """
@@ -30,6 +31,7 @@ from keepaway_mj import params, tasks
 from keepaway_mj.decisions import state_variables
 from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.experiments.runner import Runner
+from keepaway_mj.skills import taker
 from keepaway_mj.views import frames
 
 # Episodes in a row that may end before their first decision (the ball out untouched)
@@ -45,7 +47,7 @@ class KeepawayEnv(gymnasium.Env):
 
   def __init__(self, keepers: int = 3, takers: int = 2, region: float = params.COACH.region,
                vision: str = "full", noise: bool = True, time_limit: float = math.inf,
-               render_mode=None):
+               render_mode=None, takers_strategy: str = taker.DEFAULT):
     if render_mode is not None and render_mode not in self.metadata["render_modes"]:
       raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, "
                        f"got {render_mode!r} (for a recording of many episodes see `python "
@@ -58,7 +60,7 @@ class KeepawayEnv(gymnasium.Env):
     self._config = dict(keepers=keepers, takers=takers, region=region, vision=vision,
                         noise=config["noise"], time_limit=float(time_limit))
     self.keepers = keepers
-    self.team = Team(keepers, takers, region, policy=None)
+    self.team = Team(keepers, takers, region, policy=None, takers_strategy=takers_strategy)
     self.runner = Runner(self._env, self.team)
     self.observation_names = tuple(state_variables.names(keepers, takers))
     n = len(self.observation_names)

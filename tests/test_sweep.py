@@ -268,3 +268,13 @@ def test_the_ray_engine_gives_byte_identical_curves(small, tmp_path, ray):
 
 def test_a_ray_worker_lost_mid_run_is_retried_from_its_shipped_checkpoint(tmp_path, ray):
   lost_worker_run(tmp_path, "ray")
+
+
+def test_each_takers_strategy_gets_its_own_hand_coded_baseline():
+  config = sweep.SweepConfig(grid=("takers_strategy=paper-2001,framework-2005",), seeds=1)
+  jobs = sweep.plan(config, sweep.grid_settings(config.grid))
+  bench = {j.folder: dict(j.task)["takers_strategy"] for j in jobs.values()
+           if isinstance(j, sweep.BenchmarkJob)}
+  # The default takers keep the folder name sweeps have always used.
+  assert bench == {"benchmarks/3v2_20m_full_paper-2001/hand/seed_0": "paper-2001",
+                   "benchmarks/3v2_20m_full/hand/seed_0": "framework-2005"}

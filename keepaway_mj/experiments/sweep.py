@@ -37,6 +37,7 @@ from keepaway_mj.configs import Config, option, seed_option
 from keepaway_mj.decisions.policies import POLICIES
 from keepaway_mj.experiments import benchmarks, engines, learning, runs, statistics
 from keepaway_mj.experiments.engines import ENGINES
+from keepaway_mj.skills import taker
 
 LEARN_FIELDS = {f.name: f for f in dataclasses.fields(learning.LearnConfig)}
 OWN_FLAGS = {"seed": "--seeds and --seed", "hours": "--hours"}    # set for the whole sweep
@@ -142,9 +143,16 @@ def run_seed(seed: int, k: int) -> int:
   return seeding.derive(seed, "sweep", k)
 
 
+def opponents(config: learning.LearnConfig) -> dict:
+  """The task and the takers' strategy a run plays: what its hand-coded baseline must share."""
+  return {**config.task(), "takers_strategy": config.takers_strategy}
+
+
 def task_name(task: dict) -> str:
-  """A task's folder name: `3v2_20m_full`."""
-  return f"{task['keepers']}v{task['takers']}_{task['region']:g}m_{task['vision']}"
+  """A task's folder name: `3v2_20m_full` (`_paper-2001` added for other takers)."""
+  name = f"{task['keepers']}v{task['takers']}_{task['region']:g}m_{task['vision']}"
+  strategy = task.get("takers_strategy", taker.DEFAULT)
+  return name if strategy == taker.DEFAULT else f"{name}_{strategy}"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -179,7 +187,7 @@ class BenchmarkJob:
   policy: str
   episodes: int
   seed: int
-  task: tuple        # the task's (name, value) pairs
+  task: tuple        # the (name, value) pairs of `opponents`
   hours = 0.0        # not counted in the sweep's hours
 
   def done(self, root) -> bool:
@@ -198,7 +206,6 @@ def plan(config: RunsConfig, settings: dict, policies=("hand",)) -> dict:
       c = learning.LearnConfig(**s, hours=config.hours, seed=run_seed(config.seed, k))
       if k == 0:      # the learner checks its own settings (alpha's range, say)
         c.check()
-        learning.make_learner(c)
       jobs[f"{name}/seed_{k}"] = LearnJob(f"{name}/seed_{k}", c, config.greedy_episodes)
   for task in _tasks(jobs):
     for policy in policies:
@@ -213,8 +220,8 @@ def _tasks(jobs: dict) -> list:
   """The distinct tasks of the learning jobs, in order."""
   found = []
   for job in jobs.values():
-    if isinstance(job, LearnJob) and job.config.task() not in found:
-      found.append(job.config.task())
+    if isinstance(job, LearnJob) and opponents(job.config) not in found:
+      found.append(opponents(job.config))
   return found
 
 
@@ -276,7 +283,7 @@ def summarize(config: RunsConfig, settings: dict, policies, jobs: dict, lost=(),
       job = jobs[f"{name}/seed_{k}"]
       r, g = _read(root / job.folder / "summary.json"), _read(root / job.folder / "greedy" /
                                                                "summary.json")
-      hand = bench[task_name(job.config.task())]["hand"][k]
+      hand = bench[task_name(opponents(job.config))]["hand"][k]
       runs.append({"setting": name, "seed_index": k, "seed": job.config.seed,
                    "episodes": r["episodes"], "first_500_mean_s": r["first_500_mean_s"],
                    "final_mean_s": r["final_mean_s"], "greedy_mean_s": g["mean_s"],

@@ -50,14 +50,15 @@ class RunsConfig(Config):
 
   seeds: int = option(3, "seeds per setting, the same seeds for every setting", positive=True)
   seed: int = seed_option()
-  hours: float = option(15.0, "simulated hours per run", positive=True)
+  hours: float = option(learning.LearnConfig.hours, "simulated hours per run", positive=True)
   out: str = option("results/sweep", "the results folder", path="folder")
   engine: str = option("local", "where the runs run", choices=ENGINES)
   workers: int | None = option(None, "runs at a time (default: the cores; for ray, the CPUs "
                                "of the local Ray it starts)", positive=True)
   address: str | None = option(None, "the Ray cluster to join (auto: the one `ray start` made "
                                "here); default: start a local Ray", metavar="ADDR")
-  bench_episodes: int = option(500, "episodes of each benchmark policy per seed", positive=True)
+  bench_episodes: int = option(benchmarks.BenchmarksConfig.episodes,
+                               "episodes of each benchmark policy per seed", positive=True)
   greedy_episodes: int = option(300, "greedy episodes of each run's final policy", positive=True)
   smooth: int = option(500, "episodes in each curve's moving average", positive=True)
 

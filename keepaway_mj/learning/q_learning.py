@@ -37,7 +37,7 @@ def _update_rl(weights, tiles, action, reward, counter, powers, step_size, next_
   target = reward * powers[counter - 1]
   if next_q.shape[0] > 0:
     target += powers[counter] * next_q.max()
-  td_error = target - values(weights, tiles)[action]
+  td_error = target - values(weights[action:action + 1], tiles)[0]     # that action's alone
   update(weights[action], tiles, step_size * td_error)
   return td_error
 
@@ -87,7 +87,6 @@ class QLearner(TileLearner):
     super().__init__(keepers, coder, alpha, gamma, epsilon, seed, learn)
     if counter not in COUNTERS:
       raise ValueError(f"counter must be one of {COUNTERS}, got {counter!r}")
-    self.counter_kind = counter
     self._paper = counter == "paper"
     self.wants_cycles = self._paper
     self.counter = np.full(keepers, -1, np.int64)     # the paper's counter

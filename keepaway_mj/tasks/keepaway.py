@@ -21,6 +21,7 @@ from numba import njit
 from keepaway_mj import field, params
 from keepaway_mj.registry import Registry
 from keepaway_mj.tasks import coach
+from keepaway_mj.tasks.actuation import COMMANDS
 from keepaway_mj.tasks.coach import CornerStart, Referee
 from keepaway_mj.tasks.physics import Physics
 from keepaway_mj.tasks.vision import VISIONS, observation_spec
@@ -49,11 +50,16 @@ def _first_bad(a, low, high):
   return -1
 
 
+LAST_COMMAND = len(COMMANDS) - 1
+_NAMED = [f"{i} ({name})" for i, name in enumerate(COMMANDS)]
+_COMMAND_NAMES = ", ".join(_NAMED[:-1]) + " or " + _NAMED[-1]      # "0 (none), ... or 3 (kick)"
+
+
 @njit(cache=True)
-def _all_valid(command, power, direction, neck):
-  """Whether every command is 0–3 and every other entry in [-1, 1] (so not NaN)."""
+def _all_valid(command, power, direction, neck, last_command):
+  """Whether every command is 0..last_command and every other entry in [-1, 1] (so not NaN)."""
   for i in range(command.shape[0]):
-    if not (0 <= command[i] <= 3 and -1.0 <= power[i] <= 1.0 and -1.0 <= direction[i] <= 1.0
+    if not (0 <= command[i] <= last_command and -1.0 <= power[i] <= 1.0 and -1.0 <= direction[i] <= 1.0
             and -1.0 <= neck[i] <= 1.0):
       return False
   return True
@@ -140,7 +146,7 @@ class Keepaway(control.Task):
       if (type(c) is np.ndarray and type(p) is np.ndarray and type(d) is np.ndarray
           and type(n) is np.ndarray and c.dtype is _INT and p.dtype is _FLOAT
           and d.dtype is _FLOAT and n.dtype is _FLOAT and c.shape == p.shape == d.shape
-          == n.shape == (self.players,) and _all_valid(c, p, d, n)):
+          == n.shape == (self.players,) and _all_valid(c, p, d, n, LAST_COMMAND)):
         return [c, p, d, n]
     if not isinstance(action, Mapping):
       raise ValueError(f"an action must be a dict with keys {list(ACTION_FIELDS)}, one (players,) "
@@ -164,13 +170,13 @@ class Keepaway(control.Task):
       kind = a.dtype.kind
       if key == "command":
         if kind not in "iu":
-          raise ValueError(f"action['command'] must hold integers 0 (none), 1 (dash), 2 (turn) "
-                           f"or 3 (kick); got dtype {a.dtype}")
+          raise ValueError(f"action['command'] must hold integers {_COMMAND_NAMES}; got dtype "
+                           f"{a.dtype}")
         a = a.astype(np.int64, copy=False)
-        bad = _first_bad(a, 0, 3)
+        bad = _first_bad(a, 0, LAST_COMMAND)
         if bad >= 0:
-          raise ValueError(f"action['command'][{bad}] ({self._name(bad)}) must be 0 (none), "
-                           f"1 (dash), 2 (turn) or 3 (kick), got {a[bad]!r}")
+          raise ValueError(f"action['command'][{bad}] ({self._name(bad)}) must be "
+                           f"{_COMMAND_NAMES}, got {a[bad]!r}")
       else:
         if kind not in "iuf":
           raise ValueError(f"action[{key!r}] must hold real numbers in [-1, 1]; got dtype "
@@ -220,7 +226,7 @@ class Keepaway(control.Task):
   def action_spec(self, physics):
     n = self.players
     return collections.OrderedDict([
-        ("command", specs.BoundedArray((n,), np.int64, 0, 3, name="command")),
+        ("command", specs.BoundedArray((n,), np.int64, 0, LAST_COMMAND, name="command")),
         ("power", specs.BoundedArray((n,), np.float64, -1.0, 1.0, name="power")),
         ("direction", specs.BoundedArray((n,), np.float64, -1.0, 1.0, name="direction")),
         ("neck", specs.BoundedArray((n,), np.float64, -1.0, 1.0, name="neck")),

@@ -246,13 +246,16 @@ def no_op(players: int) -> dict:
 
 
 class Environment(control.Environment):
-  """`control.Environment` with a per-player reward spec and actions always checked."""
+  """`control.Environment` with a per-player reward spec and actions always checked.
+
+  The time limit is the task's (`get_termination`); `load` builds this with dm_control's
+  own step limit off (`time_limit=math.inf`), so no step counter is kept.
+  """
 
   def reset(self):
     """`control.Environment.reset` with one forward pass, not two: the one it makes before
     the coach places everyone is recomputed by the one after."""
     self._reset_next_step = False
-    self._step_count = 0
     physics = self._physics
     mujoco.mj_resetData(physics.model.ptr, physics.data.ptr)
     self._task.initialize_episode(physics)
@@ -276,11 +279,7 @@ class Environment(control.Environment):
     observation = task.get_observation(physics)
     if self._flat_observation:
       observation = control.flatten_observation(observation)
-    self._step_count += 1
-    if self._step_count >= self._step_limit:
-      discount = 1.0
-    else:
-      discount = task.get_termination(physics)
+    discount = task.get_termination(physics)
     if discount is not None:
       self._reset_next_step = True
       return dm_env.TimeStep(dm_env.StepType.LAST, reward, discount, observation)

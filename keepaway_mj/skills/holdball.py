@@ -20,27 +20,22 @@ from keepaway_mj.skills.movement import turn_toward
 
 
 @njit(cache=True)
-def hold_spot(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, opp_x, opp_y, distance, c):
-  """(x, y, facing): where the held ball should be next cycle, and which way to face."""
+def hold_spot(me_x, me_y, me_vx, me_vy, heading, opp_x, opp_y, distance, c):
+  """(x, y, facing): where the held ball should be next cycle, and which way to face (the
+  direction of the spot from the body)."""
   next_x, next_y = me_x + me_vx, me_y + me_vy
   ox, oy = next_x - opp_x, next_y - opp_y
-  if ox * ox + oy * oy <= c.shield_range ** 2:
-    # Straight away from the opponent: the framework offsets the spot 45° to the side
-    # the opponent's body is not turned to, and opponents' bodies are not in our beliefs.
-    away = math.atan2(oy, ox)
-    angle = away
-  else:
-    away = heading
-    angle = heading
-  return next_x + distance * math.cos(angle), next_y + distance * math.sin(angle), away
+  # Straight away from an opponent within range: the framework offsets the spot 45° to the
+  # side the opponent's body is not turned to, and opponents' bodies are not in our beliefs.
+  angle = math.atan2(oy, ox) if ox * ox + oy * oy <= c.shield_range ** 2 else heading
+  return next_x + distance * math.cos(angle), next_y + distance * math.sin(angle), angle
 
 
 @njit(cache=True)
 def hold_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, opp_x, opp_y,
               distance, c, out):
   """Fills `out` with this cycle's HoldBall command, shielding from the opponent at (opp_x, opp_y)."""
-  x, y, facing = hold_spot(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, opp_x, opp_y,
-                           distance, c)
+  x, y, facing = hold_spot(me_x, me_y, me_vx, me_vy, heading, opp_x, opp_y, distance, c)
   nx, ny = ball_x + ball_vx, ball_y + ball_vy
   if (nx - x) ** 2 + (ny - y) ** 2 <= c.hold_turn_distance ** 2:
     turn_toward(heading, facing, math.sqrt(me_vx ** 2 + me_vy ** 2), c, out)

@@ -17,12 +17,17 @@ from keepaway_mj.skills.movement import TURN, turn_effect
 
 
 @njit(cache=True)
+def _neck_to(want, neck, c, out):
+  """Sets out[3], the turn_neck (clipped to one cycle's) from `neck` toward `want`."""
+  out[3] = max(-1.0, min(1.0, (want - neck) / c.turn_full))
+
+
+@njit(cache=True)
 def neck_toward(heading, neck, speed, angle, c, out):
   """Sets out[3], the turn_neck that points body + neck at `angle` after this cycle's body turn."""
   if out[0] == TURN:
     heading = heading + turn_effect(out[2], speed, c)
-  want = max(-c.neck_max, min(c.neck_max, wrap_angle(angle - heading)))
-  out[3] = max(-1.0, min(1.0, (want - neck) / c.turn_full))
+  _neck_to(max(-c.neck_max, min(c.neck_max, wrap_angle(angle - heading))), neck, c, out)
 
 
 @njit(cache=True)
@@ -39,8 +44,7 @@ def scan_neck(me, pos, conf, heading, neck, speed, c, out):
     neck_toward(heading, neck, speed, math.atan2(pos[oldest, 1] - pos[me, 1],
                                                  pos[oldest, 0] - pos[me, 0]), c, out)
   else:
-    want = -c.neck_max if neck >= 0.0 else c.neck_max
-    out[3] = max(-1.0, min(1.0, (want - neck) / c.turn_full))
+    _neck_to(-c.neck_max if neck >= 0.0 else c.neck_max, neck, c, out)
 
 
 @njit(cache=True)

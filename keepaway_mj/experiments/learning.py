@@ -245,13 +245,18 @@ def plot_curve(curve_rows, path, window: int, title: str) -> None:
   plt.close(fig)
 
 
-def plot_average(ax, curve_rows, window: int, label) -> None:
-  """Mean episode length over the last `window` episodes, against simulated hours."""
+def moving_average(curve_rows, window: int):
+  """(hours, means): the mean duration of every `window` consecutive episodes (window ≥ 1,
+  at most the curve's length), at the simulated hours of the last of them."""
   hours = np.array([r[1] for r in curve_rows])
   durations = np.array([r[2] for r in curve_rows])
-  w = max(1, min(window, len(durations) // 5 or 1))
-  mean = np.convolve(durations, np.ones(w) / w, mode="valid")
-  ax.plot(hours[w - 1:], mean, label=label, linewidth=1.2)
+  return hours[window - 1:], np.convolve(durations, np.ones(window) / window, mode="valid")
+
+
+def plot_average(ax, curve_rows, window: int, label) -> None:
+  """Mean episode length over the last `window` episodes, against simulated hours."""
+  w = max(1, min(window, len(curve_rows) // 5 or 1))
+  ax.plot(*moving_average(curve_rows, w), label=label, linewidth=1.2)
   ax.set_xlabel("training time (simulated hours)")
   ax.set_ylabel(f"episode length (s), mean of {w} episodes")
 

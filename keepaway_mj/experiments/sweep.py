@@ -393,13 +393,10 @@ def table(result: dict) -> str:
 
 def smoothed(rows: list, window: int, grid: np.ndarray) -> np.ndarray:
   """A run's mean of the last `window` episodes, at each point of `grid` (hours; nan before)."""
-  hours = np.array([r[1] for r in rows])
-  durations = np.array([r[2] for r in rows])
-  w = min(window, len(durations))
+  w = min(window, len(rows))
   if w == 0:
     return np.full(len(grid), math.nan)
-  mean = np.convolve(durations, np.ones(w) / w, mode="valid")
-  at = hours[w - 1:]
+  at, mean = learning.moving_average(rows, w)
   return np.where((grid >= at[0]) & (grid <= at[-1]), np.interp(grid, at, mean), math.nan)
 
 

@@ -61,6 +61,7 @@ class Constants(NamedTuple):
   freeze_fallback_fraction: float
   freeze_fallback_margin: float
   shield_range: float
+  hold_offset: float
   pass_arrival_speed: float
   pass_full_power_fraction: float
   pass_power_margin: float
@@ -73,6 +74,7 @@ class Constants(NamedTuple):
   pass_cone: float
   confidence_cycles: float
   lost_confidence: float
+  known_confidence: float
   move_angle: float
   intercept_horizon: int
   intercept_line_factor: float
@@ -104,7 +106,8 @@ def _values(region: float) -> Constants:
   framework = {f.name: getattr(F, f.name) for f in dataclasses.fields(F)
                if f.name in Constants._fields}
   framework.update(getopen_half_span=F.getopen_span * region / 2,
-                   move_angle=math.radians(F.move_angle_deg))
+                   move_angle=math.radians(F.move_angle_deg),
+                   hold_offset=math.radians(F.hold_offset_deg))
   return Constants(
       **framework,
       **bodies,

@@ -130,7 +130,8 @@ class Framework:
   freeze_reach_fraction: float = 0.8    # × kickable radius: a stopped ball this near the next body position will do
   freeze_fallback_fraction: float = 0.7  # × kickable radius: else kick it to this far from there
   freeze_fallback_margin: float = 0.1   # m: ... or this much nearer than it is
-  shield_range: float = 5.0             # shield when the nearest opponent is this close, m
+  shield_range: float = 5.0             # shield when the opponent nearest the ball is this close to it, m
+  hold_offset_deg: float = 45.0         # the held ball's spot, turned from straight away from the opponent
   pass_arrival_speed: float = 1.2       # m/cycle at the receiver
   pass_full_power_fraction: float = 0.85   # kick at full power if the ball still leaves this fast
   pass_power_margin: float = 1.05       # one kick may ask this much of the power available ...
@@ -147,6 +148,7 @@ class Framework:
   hand2005_dist_weight: float = 4.0
   confidence_cycles: float = 100.0      # confidence = 1 − age/100
   lost_confidence: float = 0.9          # the ball counts as lost below this
+  known_confidence: float = 0.88        # a player believed with less is ignored
   move_angle_deg: float = 7.0           # moveToPos: dash if the target is this close to the body line
   intercept_horizon: int = 30           # cycles an interception looks ahead
   intercept_line_factor: float = 0.9    # × kickable radius: a point this close to the body line needs no turn

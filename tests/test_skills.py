@@ -285,6 +285,26 @@ def test_holdball_puts_the_ball_on_the_far_side_of_the_opponent_in_one_kick():
   assert abs(env.physics.headings()[0]) == pytest.approx(math.pi, abs=1e-9)
 
 
+@pytest.mark.parametrize("opp_heading,side", [(math.pi / 2, 1), (-math.pi / 2, -1),
+                                              (math.pi, 1), (-3.0, -1)])
+def test_holdball_turns_the_spot_45_degrees_to_the_side_the_opponent_does_not_face(
+    opp_heading, side):
+  """The framework's holdBall: with the opponent at (3, 0) the spot lies straight away, at
+  180°, turned +45° when the opponent's body is turned clockwise of (or along) the line from
+  it to the player, else −45°: facing north (+90°) the ball goes south-west."""
+  others = [[3.0, 0.0], [-14.0, 19.0], [14.0, 19.0], [19.0, 19.0]]   # keeper 1 plays the opponent
+  env = field([0.6, 0.3], [0.0, 0.0], others=others)
+  out = np.zeros(4)
+  hold_ball(0.0, 0.0, 0.0, 0.0, 0.0, 0.6, 0.3, 0.0, 0.0, 3.0, 0.0, C["hold_distance"], C, out,
+            opp_heading)
+  assert out[0] == KICK
+  send(env, 0, out)
+  angle = math.pi + side * math.pi / 4
+  np.testing.assert_allclose(env.physics.positions()[0],
+                             C["hold_distance"] * np.array([math.cos(angle), math.sin(angle)]),
+                             atol=1e-9)
+
+
 def taker_situation():
   """Taker 0 at the origin with the ball kickable on its left, taker 1 3 m off facing away,
   keeper 0 2.5 m off, the other keepers far."""
@@ -300,15 +320,16 @@ def takers_rows(env, strategy="framework-2005", direct=False):
   """Both takers' rows and skills by `strategy`, through `taker.play` (or called `direct`ly)."""
   pos, vel, head = true_state(env)
   necks = env.physics.necks()
+  facing = np.concatenate([[0.0], head])      # every body direction, as exact vision sees it
   rows, skills = np.zeros((2, 4)), []
   for j in range(2):
     me = 4 + j
     if direct:
       speed = math.hypot(*vel[me])
-      skills.append(taker.TAKERS[strategy](me, pos, vel, head[me - 1], necks[me - 1], 3, speed, C,
+      skills.append(taker.TAKERS[strategy](me, pos, vel, facing, head[me - 1], necks[me - 1], 3, speed, C,
                                            rows[j]))
     else:
-      skills.append(taker.play(taker.number(strategy), me, pos, vel, 1.0, head[me - 1],
+      skills.append(taker.play(taker.number(strategy), me, pos, vel, facing, 1.0, head[me - 1],
                                necks[me - 1], 3, C, rows[j]))
   return rows, skills
 
@@ -351,11 +372,13 @@ def test_the_nearest_taker_holds_the_ball_at_0_595_m_and_the_other_turns_to_it()
       action[key][3 + j] = rows[j, k]
   env.step(action)
   pos, head = env.physics.positions(), env.physics.headings()
-  # holdBall(0.3): the ball 0.595 m from the taker, on the side away from the nearest keeper.
-  assert np.hypot(*(pos[0] - pos[4])) == pytest.approx(C["taker_hold_distance"], abs=1e-9)
-  away = pos[4] - pos[1]
-  assert np.dot(pos[0] - pos[4], away) / np.hypot(*away) == pytest.approx(
-      C["taker_hold_distance"], abs=1e-9)
+  # holdBall(0.3): the ball 0.595 m from the taker, away from the keeper nearest the ball and
+  # turned 45° clockwise, since that keeper's body (facing +x) is turned anticlockwise of the
+  # line from it to the taker.
+  away = math.atan2(*(pos[4] - pos[1])[::-1])
+  spot = pos[4] + C["taker_hold_distance"] * np.array([math.cos(away - math.pi / 4),
+                                                        math.sin(away - math.pi / 4)])
+  np.testing.assert_allclose(pos[0], spot, atol=1e-9)
   # The second taker now faces the ball as it was (a turn at rest reaches any angle).
   assert head[4] == pytest.approx(math.atan2(0.6 - 3.0, -0.2 - 0.0), abs=1e-9)
   assert pos[5] == pytest.approx([0.0, 3.0])

@@ -7,7 +7,7 @@ import pytest
 
 from conftest import TURN, idle, place
 from keepaway_mj import tasks
-from keepaway_mj.tasks.vision import (LimitedVision, QuantisedVision, quantise_distance,
+from keepaway_mj.tasks.vision import (FullVision, LimitedVision, QuantisedVision, quantise_distance,
                                       see_schedule)
 
 
@@ -237,3 +237,20 @@ def test_observation_spec_describes_the_observation_exactly(name):
   agents = env.task.players
   assert spec["position"].shape == (agents, agents + 1, 2)
   assert spec["self_neck"].shape == (agents,)
+
+
+def test_other_players_body_directions_are_seen_rounded_to_a_degree_of_the_view():
+  """The see's facing direction (read by HoldBall): relative to the viewer's body + neck and
+  rounded to 1°, as every direction is; exact with full vision and in the agent's own slot."""
+  positions = [at(180.0, 8.0), [0.0, 0.0], at(100.0, 12.3), at(-60.0, 20.7)]
+  headings, necks = [0.3, 1.2345, -2.5], [0.2, 0.0, 0.0]
+  obs = first_see(positions, headings, necks=necks, vision=QuantisedVision)
+  view = 0.3 + 0.2
+  for j, h in ((2, 1.2345), (3, -2.5)):
+    rel = math.remainder(h - view, 2 * math.pi)
+    expected = round(math.degrees(rel)) * math.pi / 180.0 + view
+    assert obs["heading"][0, j] == pytest.approx(expected, abs=1e-12)
+    assert obs["heading"][0, j] != pytest.approx(h, abs=1e-4)
+  assert obs["heading"][0, 1] == 0.3
+  full = first_see(positions, headings, necks=necks, vision=FullVision)
+  np.testing.assert_array_equal(full["heading"][:, 1:], np.tile(headings, (3, 1)))

@@ -41,7 +41,9 @@ def update_without_ball(env, pos, vel, conf, kicked):
   obs_pos = np.repeat(truth_pos[None], players, 0)
   obs_vel = np.repeat(truth_vel[None], players, 0)
   age = np.where(visible, 0.0, 1.0)
-  worldmodel.update(visible, obs_pos, obs_vel, age, kicked, C, pos, vel, conf)
+  facing = np.zeros((players, players + 1))
+  worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), age, kicked, env.task.keepers, C,
+                    pos, vel, facing, conf)
 
 
 @pytest.mark.parametrize("ball,ball_v", [((1.2, 0.0), (-1.5, 0.0)),      # a pass into the body
@@ -73,3 +75,47 @@ def test_the_agents_own_kick_is_predicted_between_sees(power, direction):
   update_without_ball(env, pos, vel, conf, kicked)
   np.testing.assert_allclose(pos[0, 0], env.physics.positions()[0], atol=1e-9)
   np.testing.assert_allclose(vel[0, 0], env.physics.velocities()[0], atol=1e-9)
+
+
+def see_all(env, pos, vel, conf):
+  """One cycle of beliefs in which every agent sees everything exactly."""
+  players = env.task.players
+  truth_pos, truth_vel = env.physics.positions(), env.physics.velocities()
+  visible = np.ones((players, players + 1), bool)
+  obs_pos = np.repeat(truth_pos[None], players, 0)
+  obs_vel = np.repeat(truth_vel[None], players, 0)
+  facing = np.zeros((players, players + 1))
+  worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), np.zeros(visible.shape),
+                    np.zeros((players, 2)), env.task.keepers, C, pos, vel, facing, conf)
+
+
+def test_a_seen_ball_an_opponent_can_kick_is_believed_at_rest():
+  """The framework's "opp has it": keeper 1 at the origin can kick the moving ball, so the
+  takers (agents 3 and 4) believe it still; keeper 1 itself, which can kick it too, and
+  keeper 2, whose opponents are far, see its velocity."""
+  env = field((0.9, 0.0), (0.0, 0.8))
+  pos, vel, conf = exact_beliefs(env)
+  see_all(env, pos, vel, conf)
+  np.testing.assert_allclose(vel[0, 0], (0.0, 0.8))
+  np.testing.assert_allclose(vel[1, 0], (0.0, 0.8))
+  for taker in (3, 4):
+    np.testing.assert_allclose(pos[taker, 0], (0.9, 0.0))
+    np.testing.assert_array_equal(vel[taker, 0], (0.0, 0.0))
+  # Out of the keeper's reach (1.085 m) the takers see the velocity again.
+  env = field((1.2, 0.0), (0.0, 0.8))
+  pos, vel, conf = exact_beliefs(env)
+  see_all(env, pos, vel, conf)
+  np.testing.assert_allclose(vel[3, 0], (0.0, 0.8))
+
+
+def test_a_dead_reckoned_ball_that_reaches_an_opponent_is_believed_stopped():
+  """Between sees the ball rolls into keeper 1's reach: the takers then believe it stopped
+  where it got to; keeper 2 (no taker near) rolls it on with the server's decay."""
+  env = field((2.5, 0.0), (-1.5, 0.0))
+  pos, vel, conf = exact_beliefs(env)
+  env.step(idle(env))
+  update_without_ball(env, pos, vel, conf, np.zeros((env.task.players, 2)))
+  for taker in (3, 4):
+    np.testing.assert_allclose(pos[taker, 0], (1.0, 0.0), atol=1e-9)
+    np.testing.assert_array_equal(vel[taker, 0], (0.0, 0.0))
+  np.testing.assert_allclose(vel[2, 0], (-1.5 * C["ball_decay"], 0.0), atol=1e-9)

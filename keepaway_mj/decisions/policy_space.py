@@ -110,8 +110,9 @@ def _opponent_within(pos, x, y, first, distance):
 
 
 @njit(cache=True)
-def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, takers_strategy, passing_to,
-               bundle, belief_pos, belief_vel, confidence, kicked, modes, rows, states, teammates,
+def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepers,
+               takers_strategy, passing_to, bundle, belief_pos, belief_vel, belief_heading,
+               confidence, kicked, modes, rows, states, teammates,
                command, power, direction, neck_out):
   """Every player's beliefs, command and skill for one cycle, each from its own observation.
 
@@ -121,7 +122,8 @@ def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, takers_st
   decide.  One kernel for the whole team, since each numba call costs about a microsecond.
   """
   c = bundle[0]
-  worldmodel.update(visible, obs_pos, obs_vel, age, kicked, c, belief_pos, belief_vel, confidence)
+  worldmodel.update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, c, belief_pos, belief_vel,
+                    belief_heading, confidence)
   deciding = 0
   for i in range(heading.shape[0]):
     me = i + 1
@@ -134,19 +136,20 @@ def team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, takers_st
         states[i], teammates[i] = state_variables(pos, me, keepers)
         deciding += 1
     else:
-      modes[i] = taker.play(takers_strategy, me, pos, vel, confidence[i, 0], heading[i], neck[i],
+      modes[i] = taker.play(takers_strategy, me, pos, vel, belief_heading[i], confidence[i, 0], heading[i], neck[i],
                             keepers, c, rows[i])
     send_row(i, rows, belief_pos, heading, c, kicked, command, power, direction, neck_out)
   return deciding
 
 
 @njit(cache=True)
-def _plan(visible, obs_pos, obs_vel, age, heading, neck, keepers, takers_strategy, memory, world,
-          bundle):
+def _plan(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepers, takers_strategy,
+          memory, world, bundle):
   """`team_cycle` on the team's and the world model's records."""
   m, w = memory[0], world[0]
-  return team_cycle(visible, obs_pos, obs_vel, age, heading, neck, keepers, takers_strategy,
-                    m.passing_to, bundle, w.position, w.velocity, w.confidence, w.kicked, m.modes,
+  return team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepers,
+                    takers_strategy, m.passing_to, bundle, w.position, w.velocity, w.heading,
+                    w.confidence, w.kicked, m.modes,
                     m.rows, m.states, m.teammates, m.command, m.power, m.direction, m.neck)
 
 
@@ -154,13 +157,15 @@ def _plan(visible, obs_pos, obs_vel, age, heading, neck, keepers, takers_strateg
 def _carry_out(i, action, heading, neck, keepers, memory, world, bundle):
   """`possession_command` on the team's and the world model's records."""
   m, w = memory[0], world[0]
-  return possession_command(i, action, m.teammates, w.position, w.velocity, w.confidence, heading,
+  return possession_command(i, action, m.teammates, w.position, w.velocity, w.heading,
+                            w.confidence, heading,
                             neck, keepers, m.passing_to, bundle, m.rows, w.kicked, m.command,
                             m.power, m.direction, m.neck)
 
 
 @njit(cache=True)
-def possession_command(i, action, teammates, belief_pos, belief_vel, confidence, heading, neck,
+def possession_command(i, action, teammates, belief_pos, belief_vel, belief_heading, confidence,
+                       heading, neck,
                        keepers, passing_to, bundle, rows, kicked, command, power, direction,
                        neck_out):
   """Carries out forward i's decision, Hold (0) or Pass(k) to teammates[i, k − 1], into its
@@ -171,11 +176,10 @@ def possession_command(i, action, teammates, belief_pos, belief_vel, confidence,
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
   speed = math.sqrt(mvx * mvx + mvy * mvy)
   if action == 0:
-    # Shield from the opponent nearest the holder: the one nearest the ball swaps
-    # from cycle to cycle as the held ball moves about, and the ball would follow.
-    opp = nearest(pos, mx, my, keepers + 1, pos.shape[0], -1)
+    # The framework's holdBall shields from the opponent nearest the ball.
+    opp = nearest(pos, bx, by, keepers + 1, pos.shape[0], -1)
     hold_ball(mx, my, mvx, mvy, heading[i], bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1],
-              c.hold_distance, c, out)
+              c.hold_distance, c, out, belief_heading[i, opp])
     skill = HOLD
   else:
     to = teammates[i, action - 1]
@@ -261,6 +265,7 @@ class Team:
     """
     self._heading, self._neck = observation["self_heading"], observation["self_neck"]
     deciding = _plan(observation["visible"], observation["position"], observation["velocity"],
+                     observation["heading"],
                      observation["age"], self._heading, self._neck, self.keepers, self._takers,
                      self.memory, self.world.record, self.c)
     if not deciding:

@@ -55,14 +55,15 @@ def rank_to_ball(pos, me, first, last):
 
 
 @njit(cache=True)
-def _hold_or_go(me, pos, vel, heading, keepers, c, out):
-  """Holds a kickable ball away from the nearest keeper, or goes to the ball; the skill."""
+def _hold_or_go(me, pos, vel, facing, heading, keepers, c, out):
+  """Holds a kickable ball away from the keeper nearest it (holdBall(0.3)), or goes to the
+  ball; the skill."""
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
   bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
   if (bx - mx) ** 2 + (by - my) ** 2 <= c.kickable_radius ** 2:
-    opp = nearest(pos, mx, my, 1, keepers + 1, -1)
+    opp = nearest(pos, bx, by, 1, keepers + 1, -1)
     hold_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1],
-              c.taker_hold_distance, c, out)
+              c.taker_hold_distance, c, out, facing[opp])
     return HOLD
   go_to_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c, out)
   return GOTOBALL
@@ -70,17 +71,17 @@ def _hold_or_go(me, pos, vel, heading, keepers, c, out):
 
 @TAKERS.add("paper-2001", label="every taker goes to the ball (2001 paper)")
 @njit(cache=True)
-def paper_2001(me, pos, vel, heading, neck, keepers, speed, c, out):
+def paper_2001(me, pos, vel, facing, heading, neck, keepers, speed, c, out):
   """Fills `out` with taker object `me`'s command from its beliefs; returns its skill."""
   mx, my = pos[me, 0], pos[me, 1]
-  skill = _hold_or_go(me, pos, vel, heading, keepers, c, out)
+  skill = _hold_or_go(me, pos, vel, facing, heading, keepers, c, out)
   neck_toward(heading, neck, speed, math.atan2(pos[0, 1] - my, pos[0, 0] - mx), c, out)
   return skill
 
 
 @TAKERS.add("framework-2005", label="nearest holds, second faces the ball, others mark (2005)")
 @njit(cache=True)
-def framework_2005(me, pos, vel, heading, neck, keepers, speed, c, out):
+def framework_2005(me, pos, vel, facing, heading, neck, keepers, speed, c, out):
   """Fills `out` with taker object `me`'s command from its beliefs; returns its skill."""
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
   bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
@@ -88,7 +89,7 @@ def framework_2005(me, pos, vel, heading, neck, keepers, speed, c, out):
   rank = rank_to_ball(pos, me, takers_from, pos.shape[0])
   ball_angle = math.atan2(by - my, bx - mx)
   if rank == 0:
-    skill = _hold_or_go(me, pos, vel, heading, keepers, c, out)
+    skill = _hold_or_go(me, pos, vel, facing, heading, keepers, c, out)
   elif rank == 1:
     first = nearest(pos, bx, by, takers_from, pos.shape[0], me)
     if (pos[first, 0] - bx) ** 2 + (pos[first, 1] - by) ** 2 <= c.kickable_radius ** 2:
@@ -115,7 +116,7 @@ def number(name: str) -> int:
 
 
 @njit(cache=True)
-def play(strategy, me, pos, vel, ball_conf, heading, neck, keepers, c, out):
+def play(strategy, me, pos, vel, facing, ball_conf, heading, neck, keepers, c, out):
   """Taker `me`'s command by strategy number `strategy`, which plays only while the
   taker believes it knows where the ball is; else it searches for the ball.
 
@@ -129,5 +130,5 @@ def play(strategy, me, pos, vel, ball_conf, heading, neck, keepers, c, out):
     align_neck(neck, c, out)
     return FIND_BALL
   if strategy == 0:
-    return paper_2001(me, pos, vel, heading, neck, keepers, speed, c, out)
-  return framework_2005(me, pos, vel, heading, neck, keepers, speed, c, out)
+    return paper_2001(me, pos, vel, facing, heading, neck, keepers, speed, c, out)
+  return framework_2005(me, pos, vel, facing, heading, neck, keepers, speed, c, out)

@@ -4,9 +4,11 @@ After the framework's world model: an object seen this cycle is believed where i
 was seen; one not seen is dead-reckoned from the belief of the cycle before (its
 stored velocity moves it, then decays), and the ball also gets the agent's own kick
 of last cycle, which the agent knows, and bounces off the agent by the server's
-collision rule if it ends overlapping it.  The agent's own state comes from sense_body
-every cycle.  Confidence is 1 − age/100 (age in cycles since last seen).  With full
-vision everything is seen every cycle, so the beliefs are the exact state.
+collision rule if it ends overlapping it.  A ball an opponent can kick is believed
+at rest (the framework's "opp has it": its next kick is unknown, so its free path
+says nothing).  The agent's own state comes from sense_body every cycle.  Confidence
+is 1 − age/100 (age in cycles since last seen).  With full vision everything is seen
+every cycle, so the beliefs are the exact state, but for that ball's velocity.
 """
 
 import functools
@@ -21,13 +23,16 @@ from keepaway_mj.skills.movement import KICK
 
 
 @njit(cache=True)
-def update(visible, obs_pos, obs_vel, age, kicked, c, pos, vel, conf):
+def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, c, pos, vel, facing,
+           conf):
   """Advances every agent's beliefs (agents, objects, ...) by one cycle, in place.
 
   Args:
-    visible, obs_pos, obs_vel, age: the observation's arrays.
+    visible, obs_pos, obs_vel, obs_heading, age: the observation's arrays (other players'
+      body directions are kept as last seen, with no prediction).
     kicked: (agents, 2) each agent's own kick acceleration of last cycle (m/cycle²).
-    bundle: `constants.make()`'s array.
+    keepers: how many agents are keepers (they come first); the rest are takers.
+    c: `constants.make()`'s record.
   """
   agents, objects = age.shape
   for i in range(agents):
@@ -35,6 +40,7 @@ def update(visible, obs_pos, obs_vel, age, kicked, c, pos, vel, conf):
       if visible[i, j]:
         for k in range(2):
           pos[i, j, k], vel[i, j, k] = obs_pos[i, j, k], obs_vel[i, j, k]
+        facing[i, j] = obs_heading[i, j]
       elif math.isinf(age[i, j]):
         for k in range(2):
           pos[i, j, k], vel[i, j, k] = 0.0, 0.0
@@ -47,8 +53,37 @@ def update(visible, obs_pos, obs_vel, age, kicked, c, pos, vel, conf):
       pos[i, 0, :], vel[i, 0, :] = 0.0, 0.0
     else:
       _ball(visible[i, 0], obs_pos[i, 0], obs_vel[i, 0], kicked[i], i + 1, c, pos[i], vel[i])
+      first, last = (keepers + 1, objects) if i < keepers else (1, keepers + 1)
+      own_kick = kicked[i, 0] != 0.0 or kicked[i, 1] != 0.0
+      if not (own_kick and not visible[i, 0]):
+        _opponent_has_it(visible[i, 0], i + 1, first, last, age[i], c, pos[i], vel[i])
     for j in range(objects):
       conf[i, j] = max(0.0, 1.0 - age[i, j] / c.confidence_cycles)
+
+
+@njit(cache=True)
+def _opponent_has_it(seen, me, first, last, age, c, pos, vel):
+  """The framework's rule: the ball's velocity is believed zero while a known opponent
+  (objects [first, last)) can kick it.
+
+  On a see (WorldModelUpdate.cc `calculateStateBall`) any opponent within kickable range
+  of the seen ball counts, unless the ball is kickable by the agent too; when dead-reckoned
+  (`updateDynamicObjectForNextCycle`, not after the agent's own kick, which it predicts
+  instead) the opponent nearest the ball does.  Without it a taker with exact vision chases
+  the ball's free path, which the holder's next kick cancels, and turns every cycle.
+  """
+  bx, by = pos[0, 0], pos[0, 1]
+  if seen and (pos[me, 0] - bx) ** 2 + (pos[me, 1] - by) ** 2 <= c.kickable_radius ** 2:
+    return
+  nearest, nearest_d = -1, math.inf
+  for j in range(first, last):
+    if 1.0 - age[j] / c.confidence_cycles < c.known_confidence:
+      continue
+    d = (pos[j, 0] - bx) ** 2 + (pos[j, 1] - by) ** 2
+    if d < nearest_d:
+      nearest, nearest_d = j, d
+  if nearest >= 0 and nearest_d < c.kickable_radius ** 2:
+    vel[0, 0], vel[0, 1] = 0.0, 0.0
 
 
 @njit(cache=True)
@@ -110,6 +145,7 @@ def _beliefs_dtype(agents: int) -> np.dtype:
   objects = agents + 1
   return np.dtype([("position", np.float64, (agents, objects, 2)),
                    ("velocity", np.float64, (agents, objects, 2)),
+                   ("heading", np.float64, (agents, objects)),
                    ("confidence", np.float64, (agents, objects)),
                    ("kicked", np.float64, (agents, 2))])
 
@@ -123,10 +159,12 @@ class WorldModel:
     beliefs = self.record[0]
     self.position, self.velocity = beliefs["position"], beliefs["velocity"]
     self.confidence, self.kicked = beliefs["confidence"], beliefs["kicked"]
+    self.heading = beliefs["heading"]
 
   def reset(self) -> None:
     """Forgets everything, for a new episode."""
     self.position[:] = 0.0
     self.velocity[:] = 0.0
     self.confidence[:] = 0.0
+    self.heading[:] = 0.0
     self.kicked[:] = 0.0

@@ -10,6 +10,8 @@ first, then players (object i + 1 is agent i):
 
   position  (agents, objects, 2)  last perceived world position, m
   velocity  (agents, objects, 2)  last perceived velocity, m/cycle
+  heading   (agents, objects)     last perceived body direction of each player, rad
+                                  (the see's facing direction, rounded to 1°; 0 for the ball)
   visible   (agents, objects)     seen in this cycle's see message
   age       (agents, objects)     cycles since last seen (inf: never yet)
   self_position, self_velocity (agents, 2), self_heading and self_neck (agents,):
@@ -43,6 +45,7 @@ def observation_spec(agents: int):
   shapes = collections.OrderedDict([
       ("position", ((agents, objects, 2), np.float64)),
       ("velocity", ((agents, objects, 2), np.float64)),
+      ("heading", ((agents, objects), np.float64)),
       ("visible", ((agents, objects), np.bool_)),
       ("age", ((agents, objects), np.float64)),
       ("self_position", ((agents, 2), np.float64)),
@@ -62,8 +65,8 @@ def quantise_distance(d, log_step=VISION.dist_log_step, step=VISION.dist_step):
 
 
 @njit(cache=True)
-def _see_kernel(cycle, sees, pos, vel, heading, neck, position, velocity, last_seen, visible,
-                half_cone, visible_distance, dir_step, log_step, step):
+def _see_kernel(cycle, sees, pos, vel, heading, neck, position, velocity, facing, last_seen,
+                visible, half_cone, visible_distance, dir_step, log_step, step):
   """Updates each seeing agent's perceptions of every other object in place."""
   agents, objects = heading.shape[0], pos.shape[0]
   for i in range(agents):
@@ -85,6 +88,10 @@ def _see_kernel(cycle, sees, pos, vel, heading, neck, position, velocity, last_s
       scale = dq / max(d, EPS)
       velocity[i, j, 0] = vel[j, 0] * scale
       velocity[i, j, 1] = vel[j, 1] * scale
+      if j > 0:
+        # The see's body facing direction, rounded to 1° like every direction.
+        body = (heading[j - 1] - h + math.pi) % (2.0 * math.pi) - math.pi
+        facing[i, j] = np.rint(body / dir_step) * dir_step + h
       last_seen[i, j] = cycle
       visible[i, j] = True
 
@@ -109,10 +116,11 @@ class _Vision:
     self._own = (np.arange(agents), np.arange(agents) + 1)
     self._shapes = (agents, agents + 1, 2), (agents, agents + 1)
 
-  def _observation(self, position, velocity, visible, age, pos, vel, heading, neck):
+  def _observation(self, position, velocity, facing, visible, age, pos, vel, heading, neck):
     # Item by item: a third cheaper than OrderedDict(pairs), and this runs every cycle.
     observation = collections.OrderedDict()
     observation["position"], observation["velocity"] = position, velocity
+    observation["heading"] = facing
     observation["visible"], observation["age"] = visible, age
     observation["self_position"], observation["self_velocity"] = pos[1:].copy(), vel[1:].copy()
     observation["self_heading"], observation["self_neck"] = heading.copy(), neck.copy()
@@ -143,7 +151,9 @@ class FullVision(_Vision):
     position, velocity = np.empty(views), np.empty(views)
     visible, age = np.empty(seen, np.bool_), np.empty(seen)
     _everyone_sees(pos, vel, position, velocity, visible, age)
-    return self._observation(position, velocity, visible, age, pos, vel, heading, neck)
+    facing = np.zeros(seen)
+    facing[:, 1:] = heading[None, :]
+    return self._observation(position, velocity, facing, visible, age, pos, vel, heading, neck)
 
 
 class LimitedVision(_Vision):
@@ -164,6 +174,7 @@ class LimitedVision(_Vision):
     self._schedule = see_schedule(rng.integers(0, phases, n) * VISION.see_phase_ms)
     self._position = np.zeros((n, n + 1, 2))
     self._velocity = np.zeros((n, n + 1, 2))
+    self._facing = np.zeros((n, n + 1))
     self._last_seen = np.full((n, n + 1), -np.inf)
     # Every agent gets its first see as the episode starts.
     return self._see(0, np.ones(n, bool), pos, vel, heading, neck)
@@ -175,14 +186,15 @@ class LimitedVision(_Vision):
     n = self.agents
     visible = np.zeros((n, n + 1), np.bool_)
     _see_kernel(cycle, sees, pos, vel, heading, neck, self._position, self._velocity,
-                self._last_seen, visible, self.half_cone, VISION.visible_distance, DIR_STEP,
+                self._facing, self._last_seen, visible, self.half_cone, VISION.visible_distance, DIR_STEP,
                 VISION.dist_log_step, VISION.dist_step)
     own = self._own
     self._position[own] = pos[1:]
     self._velocity[own] = vel[1:]
+    self._facing[own] = heading
     self._last_seen[own] = cycle
     visible[own] = True
-    return self._observation(self._position.copy(), self._velocity.copy(), visible,
+    return self._observation(self._position.copy(), self._velocity.copy(), self._facing.copy(), visible,
                              cycle - self._last_seen, pos, vel, heading, neck)
 
 

@@ -28,8 +28,8 @@ from keepaway_mj.tasks.keepaway import ACTION_FIELDS
 from keepaway_mj.views import frames
 
 NEVER_SEEN = 1e6        # the age reported for an object not yet seen (the task says inf)
-OBSERVATION_KEYS = ("position", "velocity", "visible", "age", "self_position", "self_velocity",
-                    "self_heading", "self_neck")
+OBSERVATION_KEYS = ("position", "velocity", "heading", "visible", "age", "self_position",
+                    "self_velocity", "self_heading", "self_neck")
 
 
 class KeepawayParallelEnv(ParallelEnv):
@@ -52,7 +52,7 @@ class KeepawayParallelEnv(ParallelEnv):
         f"taker_{j}" for j in range(takers)]
     self.agents = []
     objects = keepers + takers + 1
-    self._size = objects * 6 + 6
+    self._size = objects * 7 + 6
     self._action = tasks.no_op(len(self.possible_agents))
 
   @functools.lru_cache(maxsize=None)
@@ -68,7 +68,7 @@ class KeepawayParallelEnv(ParallelEnv):
   def _observations(self, observation) -> dict:
     age = np.minimum(observation["age"], NEVER_SEEN)
     rows = np.hstack([observation["position"].reshape(len(age), -1),
-                      observation["velocity"].reshape(len(age), -1),
+                      observation["velocity"].reshape(len(age), -1), observation["heading"],
                       observation["visible"].astype(float), age,
                       observation["self_position"], observation["self_velocity"],
                       observation["self_heading"][:, None], observation["self_neck"][:, None]])

@@ -91,7 +91,8 @@ def _see_kernel(cycle, sees, pos, vel, heading, neck, position, velocity, facing
       if j > 0:
         # The see's body facing direction, rounded to 1° like every direction.
         body = (heading[j - 1] - h + math.pi) % (2.0 * math.pi) - math.pi
-        facing[i, j] = np.rint(body / dir_step) * dir_step + h
+        seen_body = np.rint(body / dir_step) * dir_step + h
+        facing[i, j] = (seen_body + math.pi) % (2.0 * math.pi) - math.pi
       last_seen[i, j] = cycle
       visible[i, j] = True
 
@@ -128,11 +129,14 @@ class _Vision:
 
 
 @njit(cache=True)
-def _everyone_sees(pos, vel, position, velocity, visible, age):
-  """Fills every agent's view with the true positions and velocities, all seen now."""
+def _everyone_sees(pos, vel, heading, position, velocity, facing, visible, age):
+  """Fills every agent's view with the true positions, velocities and body directions, all
+  seen now."""
   for i in range(position.shape[0]):
     position[i] = pos
     velocity[i] = vel
+    facing[i, 0] = 0.0
+    facing[i, 1:] = heading
     visible[i] = True
     age[i] = 0.0
 
@@ -149,10 +153,8 @@ class FullVision(_Vision):
     # Fresh arrays every cycle (a caller may keep an observation), filled in one call.
     views, seen = self._shapes
     position, velocity = np.empty(views), np.empty(views)
-    visible, age = np.empty(seen, np.bool_), np.empty(seen)
-    _everyone_sees(pos, vel, position, velocity, visible, age)
-    facing = np.zeros(seen)
-    facing[:, 1:] = heading[None, :]
+    facing, visible, age = np.empty(seen), np.empty(seen, np.bool_), np.empty(seen)
+    _everyone_sees(pos, vel, heading, position, velocity, facing, visible, age)
     return self._observation(position, velocity, facing, visible, age, pos, vel, heading, neck)
 
 
@@ -186,16 +188,16 @@ class LimitedVision(_Vision):
     n = self.agents
     visible = np.zeros((n, n + 1), np.bool_)
     _see_kernel(cycle, sees, pos, vel, heading, neck, self._position, self._velocity,
-                self._facing, self._last_seen, visible, self.half_cone, VISION.visible_distance, DIR_STEP,
-                VISION.dist_log_step, VISION.dist_step)
+                self._facing, self._last_seen, visible, self.half_cone, VISION.visible_distance,
+                DIR_STEP, VISION.dist_log_step, VISION.dist_step)
     own = self._own
     self._position[own] = pos[1:]
     self._velocity[own] = vel[1:]
     self._facing[own] = heading
     self._last_seen[own] = cycle
     visible[own] = True
-    return self._observation(self._position.copy(), self._velocity.copy(), self._facing.copy(), visible,
-                             cycle - self._last_seen, pos, vel, heading, neck)
+    return self._observation(self._position.copy(), self._velocity.copy(), self._facing.copy(),
+                             visible, cycle - self._last_seen, pos, vel, heading, neck)
 
 
 class QuantisedVision(LimitedVision):

@@ -19,8 +19,8 @@ def results(tmp_path_factory):
 
 
 def test_hand_coded_beats_random_beats_hold(results):
-  # Seed 3, 60 episodes: hold 3.15 ± 0.21 s, random 6.15 ± 0.37 s, hand 8.8 ± 1.08 s,
-  # hand-2005 11.5 ± 1.66 s: the 95% intervals are apart, as in the server.
+  # Seed 3, 60 episodes: hold 2.92 ± 0.17 s, random 5.32 ± 0.41 s, hand 9.20 ± 1.53 s,
+  # hand-2005 14.49 ± 2.24 s: the 95% intervals are apart, as in the server.
   _, r = results
 
   def apart(better, worse):
@@ -28,6 +28,16 @@ def test_hand_coded_beats_random_beats_hold(results):
 
   assert apart("hand", "random") and apart("random", "hold")
   assert apart("hand-2005", "random")
+
+
+def test_always_hold_never_live_locks_with_full_vision():
+  """With exact vision the ±45° HoldBall live-locked until the takers believed a ball the holder
+  can kick at rest ("opp has it"): 34 of 40 episodes then reached a 60 s cap.  Now every one of
+  100 episodes (seed 1) ends taken or out, the longest after 68 cycles, 2.92 s on average."""
+  ends = benchmarks.evaluate("hold", 100, 1, vision="full", time_limit=60)
+  assert all(e.reason in ("taken", "out") for e in ends)
+  assert max(e.end_cycle - e.start_cycle for e in ends) < 200
+  assert 2.5 < benchmarks.summarize(ends)["mean_s"] < 5.0
 
 
 def test_json_schema(results):

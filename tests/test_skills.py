@@ -286,12 +286,14 @@ def test_holdball_puts_the_ball_on_the_far_side_of_the_opponent_in_one_kick():
 
 
 @pytest.mark.parametrize("opp_heading,side", [(math.pi / 2, 1), (-math.pi / 2, -1),
-                                              (math.pi, 1), (-3.0, -1)])
+                                              (math.pi, 1), (-3.0, -1),
+                                              (0.0, -1), (1e-12, -1), (-1e-12, -1)])
 def test_holdball_turns_the_spot_45_degrees_to_the_side_the_opponent_does_not_face(
     opp_heading, side):
   """The framework's holdBall: with the opponent at (3, 0) the spot lies straight away, at
   180°, turned +45° when the opponent's body is turned clockwise of (or along) the line from
-  it to the player, else −45°: facing north (+90°) the ball goes south-west."""
+  it to the player, else −45°: facing north (+90°) the ball goes south-west.  Facing straight
+  away (0°, or within rounding of it) is +180° in the framework's (−180°, 180°]: −45°."""
   others = [[3.0, 0.0], [-14.0, 19.0], [14.0, 19.0], [19.0, 19.0]]   # keeper 1 plays the opponent
   env = field([0.6, 0.3], [0.0, 0.0], others=others)
   out = np.zeros(4)

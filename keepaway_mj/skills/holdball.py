@@ -33,7 +33,12 @@ def hold_spot(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, opp_x, opp_y, o
     if not math.isnan(opp_heading):
       # The framework's sign: +45° when the opponent's body is turned clockwise of
       # (or along) the line to the player, so the ball lies where it does not face.
-      side = 1.0 if wrap_angle(opp_heading - away) <= 0.0 else -1.0
+      # Its angles fold into (−180°, 180°]: an opponent facing straight away counts as
+      # +180°, a tie that whole-degree sees do produce.
+      turned = wrap_angle(opp_heading - away)
+      if turned < -math.pi + 1e-9:
+        turned = math.pi
+      side = 1.0 if turned <= 0.0 else -1.0
       angle = away + side * c.hold_offset
   else:
     away = heading

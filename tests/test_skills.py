@@ -386,6 +386,24 @@ def test_the_nearest_taker_holds_the_ball_at_0_595_m_and_the_other_turns_to_it()
   assert pos[5] == pytest.approx([0.0, 3.0])
 
 
+def test_the_second_taker_goes_for_the_ball_when_a_keeper_is_nearer_it_than_its_teammate():
+  # KeepawayPlayer.cc `taker`: the second taker only turns to the ball when the player
+  # nearest the ball, of either side, is the other taker within kicking range.  Here the
+  # ball is kickable for taker 0 (0.63 m) but keeper 0 is nearer it (0.45 m): taker 1 goes
+  # for the ball.
+  env = taker_situation()
+  positions = np.array([[-0.2, 0.6], [-0.2, 1.05], [-8.0, 8.0], [8.0, -8.0], [0.0, 0.0],
+                        [0.0, 3.0]])
+  place(env, positions, np.zeros((6, 2)), [0.0, 0.0, 0.0, 0.0, math.pi / 2], np.zeros(5))
+  rows, skills = takers_rows(env)
+  assert skills == [HOLD, GOTOBALL]
+  # With the keeper farther from the ball than taker 0, taker 1 only faces the ball.
+  positions[1] = [-0.2, 1.6]
+  place(env, positions, np.zeros((6, 2)), [0.0, 0.0, 0.0, 0.0, math.pi / 2], np.zeros(5))
+  rows, skills = takers_rows(env)
+  assert skills == [HOLD, FACE_BALL]
+
+
 def test_takers_never_both_hold_the_ball():
   class Count(Recorder):
     cycles = both_near = both_hold = 0

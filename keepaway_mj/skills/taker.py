@@ -2,8 +2,9 @@
 
 "framework-2005" (the default), after the keepaway framework: the taker nearest the
 ball goes to it and, with the ball kickable, holds it with holdBall(0.3) (the ball
-0.595 m from the body).  The second, seeing its teammate on the ball, only turns its
-body to the ball; otherwise it goes to the ball too.  A third or later taker marks a
+0.595 m from the body).  The second, seeing its teammate nearest the ball of all players
+and within kicking range, only turns its body to the ball; otherwise (a keeper nearer the
+ball included) it goes to the ball too.  A third or later taker marks a
 keeper: it stands between the ball and the keeper it is nearest to.
 
 "paper-2001", the 2001 paper's rule: every taker calls GoToBall and, on reaching the
@@ -91,8 +92,11 @@ def framework_2005(me, pos, vel, facing, heading, neck, keepers, speed, c, out):
   if rank == 0:
     skill = _hold_or_go(me, pos, vel, facing, heading, keepers, c, out)
   elif rank == 1:
-    first = nearest(pos, bx, by, takers_from, pos.shape[0], me)
-    if (pos[first, 0] - bx) ** 2 + (pos[first, 1] - by) ** 2 <= c.kickable_radius ** 2:
+    # The framework's test: the player nearest the ball, of either side (me included), is
+    # another taker, within kicking range; with a keeper nearer it goes for the ball too.
+    first = nearest(pos, bx, by, 1, pos.shape[0], -1)
+    if first >= takers_from and first != me and (
+        (pos[first, 0] - bx) ** 2 + (pos[first, 1] - by) ** 2 < c.kickable_radius ** 2):
       turn_toward(heading, ball_angle, speed, c, out)
       skill = FACE_BALL
     else:

@@ -95,7 +95,7 @@ def test_readme_supersuit_on_the_pettingzoo_env():
   needs("supersuit")
   needs("pettingzoo")
   scope = run_block("supersuit")
-  assert scope["obs"].shape == (10, 42) and scope["rewards"].shape == (10,)
+  assert scope["obs"].shape == (10, 48) and scope["rewards"].shape == (10,)
 
 
 def test_readme_record_video(gl, tmp_path):

@@ -278,3 +278,34 @@ def test_each_takers_strategy_gets_its_own_hand_coded_baseline():
   # The default takers keep the folder name sweeps have always used.
   assert bench == {"benchmarks/3v2_20m_full_paper-2001/hand/seed_0": "paper-2001",
                    "benchmarks/3v2_20m_full/hand/seed_0": "framework-2005"}
+
+
+def test_each_kind_of_job_is_rehearsed_once_here_before_any_worker_starts(tmp_path, monkeypatch):
+  """numba's cache is not safe for workers that compile at once (`sweep._rehearse`): every
+  kind of job, a setting or a benchmark policy on a task, plays a moment in the driver first,
+  before the engine gets its first job."""
+  events = []
+  for kind in (sweep.LearnJob, sweep.BenchmarkJob):
+    monkeypatch.setattr(kind, "rehearse", lambda job, folder: events.append(("rehearse", job.folder)))
+
+  class Engine:
+    def submit(self, key, job):
+      events.append(("submit", job.folder))
+      raise RuntimeError("stop here")
+
+  config = sweep.SweepConfig(grid=("keepers+takers+region=3+2+20,4+3+25",), seeds=3, hours=0.03,
+                             out=str(tmp_path))
+  with pytest.raises(RuntimeError, match="stop here"):
+    sweep.run(config, engine=Engine())
+  rehearsed = [folder for what, folder in events if what == "rehearse"]
+  # Two settings and one benchmark policy on each of their two tasks: four kinds, each once,
+  # and all of them before the first job is submitted.
+  assert len(rehearsed) == 4 and len({f.split("/seed_")[0] for f in rehearsed}) == 4
+  assert events[:4] == [("rehearse", f) for f in rehearsed] and events[4][0] == "submit"
+
+
+def test_rehearsing_plays_a_moment_of_a_run_and_of_a_benchmark():
+  jobs = sweep.plan(sweep.SweepConfig(grid=("alpha=0.125",), seeds=2, hours=15.0),
+                    {"alpha_0.125": {"alpha": 0.125}})
+  kinds = sweep._rehearse(list(jobs.items()))
+  assert len(kinds) == 2                    # the setting (both seeds) and hand-coded's benchmark

@@ -28,6 +28,7 @@ import itertools
 import json
 import math
 import pathlib
+import tempfile
 import typing
 
 import numpy as np
@@ -172,6 +173,15 @@ class LearnJob:
     folder = pathlib.Path(root) / self.folder
     return (folder / "summary.json").exists() and (folder / "greedy" / "summary.json").exists()
 
+  def rehearsal(self) -> str:
+    """What `rehearse` plays: the same for every seed and length of one setting."""
+    return repr(dataclasses.replace(self.config, hours=REHEARSAL_HOURS, seed=0))
+
+  def rehearse(self, folder) -> None:
+    """A moment of this run and of its greedy evaluation (see `_rehearse`)."""
+    learning.run(dataclasses.replace(self.config, hours=REHEARSAL_HOURS), folder)
+    learning.evaluate(folder, 1, 0, out=pathlib.Path(folder) / "greedy")
+
   def __call__(self, folder, progress=None) -> None:
     folder = pathlib.Path(folder)
     learning.run(self.config, folder, resume=(folder / "checkpoint.npz").exists(),
@@ -193,6 +203,12 @@ class BenchmarkJob:
 
   def done(self, root) -> bool:
     return (pathlib.Path(root) / self.folder / "summary.json").exists()
+
+  def rehearsal(self) -> str:
+    return repr((self.policy, self.task))
+
+  def rehearse(self, folder) -> None:
+    benchmarks.evaluate(self.policy, 1, self.seed, **dict(self.task))
 
   def __call__(self, folder, progress=None) -> None:
     ends = benchmarks.evaluate(self.policy, self.episodes, self.seed, **dict(self.task))
@@ -259,9 +275,33 @@ def run(config: RunsConfig, settings: dict | None = None, policies=("hand",), pr
     todo = [(key, job) for key, job in jobs.items() if key not in done]
     lost = []
     if todo:
+      _rehearse(todo)
       engine = engine or ENGINES[config.engine](root, config.workers, config.address)
       lost = engines.execute(todo, root, engine, progress, done)
     return summarize(config, settings, policies, jobs, lost, title)
+
+
+REHEARSAL_HOURS = 0.005      # 180 cycles: a few episodes, their decisions and a checkpoint
+
+
+def _rehearse(todo) -> list:
+  """Plays a moment of each kind of job in `todo` here, before any worker starts; returns the
+  kinds it played.
+
+  numba's cache on disk is not safe for processes that compile at the same time (numba issue
+  #4807): two workers compiling different specialisations of one kernel (a 4v3 and a 5v4
+  team, say) can leave an index that points at the other's machine code, and every later load
+  of that kernel crashes its process.  We met it in a games sweep on a cold cache: every retry
+  of the 5v4 benchmark died.  Compiled here first, one kind after another, the workers only
+  read the cache.  With the cache warm this costs about a second per kind.
+  """
+  kinds = {}
+  for _, job in todo:
+    kinds.setdefault(job.rehearsal(), job)
+  with tempfile.TemporaryDirectory() as tmp:
+    for i, job in enumerate(kinds.values()):
+      job.rehearse(pathlib.Path(tmp) / str(i))
+  return list(kinds)
 
 
 def _read(path) -> dict:

@@ -19,8 +19,8 @@ def results(tmp_path_factory):
 
 
 def test_hand_coded_beats_random_beats_hold(results):
-  # Seed 3, 60 episodes: hold 2.92 ± 0.17 s, random 5.32 ± 0.41 s, hand 9.20 ± 1.53 s,
-  # hand-2005 14.49 ± 2.24 s: the 95% intervals are apart, as in the server.
+  # Seed 3, 60 episodes: hold 2.87 ± 0.20 s, random 5.32 ± 0.41 s, hand 9.19 ± 1.74 s,
+  # hand-2005 13.87 ± 2.07 s: the 95% intervals are apart, as in the server.
   _, r = results
 
   def apart(better, worse):
@@ -33,7 +33,7 @@ def test_hand_coded_beats_random_beats_hold(results):
 def test_always_hold_never_live_locks_with_full_vision():
   """With exact vision the ±45° HoldBall live-locked until the takers believed a ball the holder
   can kick at rest ("opp has it"): 34 of 40 episodes then reached a 60 s cap.  Now every one of
-  100 episodes (seed 1) ends taken or out, the longest after 68 cycles, 2.92 s on average."""
+  100 episodes (seed 1) ends taken or out, the longest after 64 cycles, 2.90 s on average."""
   ends = benchmarks.evaluate("hold", 100, 1, vision="full", time_limit=60)
   assert all(e.reason in ("taken", "out") for e in ends)
   assert max(e.end_cycle - e.start_cycle for e in ends) < 200

@@ -130,7 +130,7 @@ class Framework:
   freeze_reach_fraction: float = 0.8    # × kickable radius: a stopped ball this near the next body position will do
   freeze_fallback_fraction: float = 0.7  # × kickable radius: else kick it to this far from there
   freeze_fallback_margin: float = 0.1   # m: ... or this much nearer than it is
-  shield_range: float = 5.0             # shield when the opponent nearest the ball is this close to it, m
+  shield_range: float = 5.0             # shield from the opponent nearest the ball within this, m
   hold_offset_deg: float = 45.0         # the held ball's spot, turned from straight away from the opponent
   pass_arrival_speed: float = 1.2       # m/cycle at the receiver
   pass_full_power_fraction: float = 0.85   # kick at full power if the ball still leaves this fast

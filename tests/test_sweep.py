@@ -285,16 +285,19 @@ def test_each_kind_of_job_is_rehearsed_once_here_before_any_worker_starts(tmp_pa
   kind of job, a setting or a benchmark policy on a task, plays a moment in the driver first,
   before the engine gets its first job."""
   events = []
+  def rehearse(job, folder):
+    events.append(("rehearse", job.folder))
+
   for kind in (sweep.LearnJob, sweep.BenchmarkJob):
-    monkeypatch.setattr(kind, "rehearse", lambda job, folder: events.append(("rehearse", job.folder)))
+    monkeypatch.setattr(kind, "rehearse", rehearse)
 
   class Engine:
     def submit(self, key, job):
       events.append(("submit", job.folder))
       raise RuntimeError("stop here")
 
-  config = sweep.SweepConfig(grid=("keepers+takers+region=3+2+20,4+3+25",), seeds=3, hours=0.03,
-                             out=str(tmp_path))
+  config = sweep.SweepConfig(grid=("keepers+takers+region=3+2+20,4+3+25",), seeds=3,
+                             hours=0.03, out=str(tmp_path))
   with pytest.raises(RuntimeError, match="stop here"):
     sweep.run(config, engine=Engine())
   rehearsed = [folder for what, folder in events if what == "rehearse"]

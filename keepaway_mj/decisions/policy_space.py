@@ -122,8 +122,8 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepe
   decide.  One kernel for the whole team, since each numba call costs about a microsecond.
   """
   c = bundle[0]
-  worldmodel.update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, c, belief_pos, belief_vel,
-                    belief_heading, confidence)
+  worldmodel.update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, c, belief_pos,
+                    belief_vel, belief_heading, confidence)
   deciding = 0
   for i in range(heading.shape[0]):
     me = i + 1
@@ -136,8 +136,8 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepe
         states[i], teammates[i] = state_variables(pos, me, keepers)
         deciding += 1
     else:
-      modes[i] = taker.play(takers_strategy, me, pos, vel, belief_heading[i], confidence[i, 0], heading[i], neck[i],
-                            keepers, c, rows[i])
+      modes[i] = taker.play(takers_strategy, me, pos, vel, belief_heading[i], confidence[i, 0],
+                            heading[i], neck[i], keepers, c, rows[i])
     send_row(i, rows, belief_pos, heading, c, kicked, command, power, direction, neck_out)
   return deciding
 

@@ -1,13 +1,13 @@
 """HoldBall: keep the ball kickable, placed on the side away from the nearest opponent.
 
-After the framework's `holdBall`: with an opponent within 5 m the ball goes to the
-spot `hold_distance` from where the body will be next cycle, in the direction from
-the opponent nearest the ball to the player, turned 45° to the side the opponent's
-body (as last seen) is not turned to; otherwise straight ahead of the body.  The ball is placed in one
-kick (`kickBallCloseToBody`: if one kick cannot, a moving ball is stopped first and
-a slow one gets the full-power kick toward the spot); if it will already lie within
-0.3 m of the spot, the player turns its body away from the opponent instead, which
-keeps the ball shielded and the next kick strong.
+After the framework's `holdBall`: with the opponent nearest the ball within 5 m of it,
+the ball goes to the spot `hold_distance` from where the body will be next cycle, in
+the direction from that opponent to the player turned 45° to the side the opponent's
+body (as last seen) is not turned to; otherwise straight ahead of the body.  The ball
+is placed in one kick (`kickBallCloseToBody`: if one kick cannot, a moving ball is
+stopped first and a slow one gets the full-power kick toward the spot); if it will
+already lie within 0.3 m of the spot, the player turns its body away from the
+opponent instead, which keeps the ball shielded and the next kick strong.
 """
 
 import math

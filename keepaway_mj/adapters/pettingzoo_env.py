@@ -66,12 +66,10 @@ class KeepawayParallelEnv(ParallelEnv):
                                   "direction": unit, "neck": unit})
 
   def _observations(self, observation) -> dict:
-    age = np.minimum(observation["age"], NEVER_SEEN)
-    rows = np.hstack([observation["position"].reshape(len(age), -1),
-                      observation["velocity"].reshape(len(age), -1), observation["heading"],
-                      observation["visible"].astype(float), age,
-                      observation["self_position"], observation["self_velocity"],
-                      observation["self_heading"][:, None], observation["self_neck"][:, None]])
+    agents = len(self.possible_agents)
+    rows = np.hstack([np.asarray(np.minimum(observation[key], NEVER_SEEN) if key == "age"
+                                 else observation[key], float).reshape(agents, -1)
+                      for key in OBSERVATION_KEYS])
     return {a: rows[i] for i, a in enumerate(self.possible_agents) if a in self.agents}
 
   def reset(self, seed=None, options=None):

@@ -179,8 +179,8 @@ class LearnJob:
 
   def rehearse(self, folder) -> None:
     """A moment of this run and of its greedy evaluation (see `_rehearse`)."""
-    learning.run(dataclasses.replace(self.config, hours=REHEARSAL_HOURS), folder)
-    learning.evaluate(folder, 1, 0, out=pathlib.Path(folder) / "greedy")
+    config = dataclasses.replace(self.config, hours=REHEARSAL_HOURS)
+    dataclasses.replace(self, config=config, greedy_episodes=1)(folder)
 
   def __call__(self, folder, progress=None) -> None:
     folder = pathlib.Path(folder)
@@ -208,7 +208,7 @@ class BenchmarkJob:
     return repr((self.policy, self.task))
 
   def rehearse(self, folder) -> None:
-    benchmarks.evaluate(self.policy, 1, self.seed, **dict(self.task))
+    dataclasses.replace(self, episodes=1)(folder)
 
   def __call__(self, folder, progress=None) -> None:
     ends = benchmarks.evaluate(self.policy, self.episodes, self.seed, **dict(self.task))

@@ -11,9 +11,9 @@ keeper: it stands between the ball and the keeper it is nearest to.
 ball, holds it (with the same holdBall(0.3) as the framework's takers).
 
 In both, a taker that has lost the ball searches for it (`play` sees to that).  A
-strategy is a numba function with `framework_2005`'s signature.  To add one, register it in `TAKERS` and
-give it its branch in `play`, both here; `Team(..., takers_strategy=name)` and the
-command line's `--takers-strategy` then offer it.
+strategy is a numba function with `framework_2005`'s signature.  To add one, register
+it in `TAKERS` and give it its branch in `play`, both here; `Team(...,
+takers_strategy=name)` and the command line's `--takers-strategy` then offer it.
 """
 
 import math

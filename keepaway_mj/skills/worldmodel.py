@@ -48,6 +48,8 @@ def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, c, pos,
         for k in range(2):
           pos[i, j, k] += vel[i, j, k]
           vel[i, j, k] *= c.player_decay
+    for j in range(objects):
+      conf[i, j] = max(0.0, 1.0 - age[i, j] / c.confidence_cycles)
     # The ball last: its collision test needs the agent's own position of this cycle.
     if math.isinf(age[i, 0]):
       pos[i, 0, :], vel[i, 0, :] = 0.0, 0.0
@@ -56,13 +58,11 @@ def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, c, pos,
       first, last = (keepers + 1, objects) if i < keepers else (1, keepers + 1)
       own_kick = kicked[i, 0] != 0.0 or kicked[i, 1] != 0.0
       if not (own_kick and not visible[i, 0]):
-        _opponent_has_it(visible[i, 0], i + 1, first, last, age[i], c, pos[i], vel[i])
-    for j in range(objects):
-      conf[i, j] = max(0.0, 1.0 - age[i, j] / c.confidence_cycles)
+        _opponent_has_it(visible[i, 0], i + 1, first, last, conf[i], c, pos[i], vel[i])
 
 
 @njit(cache=True)
-def _opponent_has_it(seen, me, first, last, age, c, pos, vel):
+def _opponent_has_it(seen, me, first, last, conf, c, pos, vel):
   """The framework's rule: the ball's velocity is believed zero while a known opponent
   (objects [first, last)) can kick it.
 
@@ -77,7 +77,7 @@ def _opponent_has_it(seen, me, first, last, age, c, pos, vel):
     return
   nearest, nearest_d = -1, math.inf
   for j in range(first, last):
-    if 1.0 - age[j] / c.confidence_cycles < c.known_confidence:
+    if conf[j] < c.known_confidence:
       continue
     d = (pos[j, 0] - bx) ** 2 + (pos[j, 1] - by) ** 2
     if d < nearest_d:

@@ -1,0 +1,68 @@
+"""The framework's own learning run, and ours measured the same way.
+
+The keepaway framework ships the log of one of its learning runs (`tools/example.kwy`:
+SMDP Sarsa with its tiles, 3v2 on 20 m, in its server with 360° quantised vision), and
+plots such logs with `tools/winsum`: the mean of a sliding window of 1,000 episodes
+against the simulated hours played *since the first window ended*.  `winsum` measures
+one of our curves that way, so our runs in the framework's setting can be set beside
+its run.  `FRAMEWORK` holds the numbers of its log (13,749 episodes, 41.5 hours).
+"""
+
+import numpy as np
+
+WINDOW = 1000
+HOURS = (0, 3, 6, 9, 12, 15)
+
+# Measured on the framework's tools/example.kwy with `winsum` below: window means (s) at
+# hours since the first window ended, the first episodes' mean, the share taken.
+FRAMEWORK = {"window_s": {0: 7.02, 3: 8.75, 6: 9.70, 9: 10.03, 12: 11.21, 15: 11.41},
+             "first_500_s": 6.44, "taken_first_1000": 0.17, "taken_15h": 0.08}
+
+
+def winsum(durations_s, window: int = WINDOW, hours=HOURS) -> dict:
+  """{hours: mean of the `window` episodes whose last one ends that many hours after the
+  first window's end}, as the framework's winsum plots it; hours past the curve are left out."""
+  d = np.asarray(durations_s, dtype=float)
+  if len(d) < window:
+    raise ValueError(f"a curve of {len(d)} episodes is shorter than the {window}-episode window")
+  ends = np.cumsum(d[window:]) / 3600.0      # hours after the first window, at each later episode
+  out = {}
+  for h in hours:
+    last = window - 1 if h <= 0 else window + int(np.searchsorted(ends, h))
+    if last < len(d):
+      out[h] = float(d[last - window + 1:last + 1].mean())
+  return out
+
+
+def taken_share(reasons, window: int = WINDOW, hours: float = 0.0, durations_s=None) -> float:
+  """The share of the winsum window at `hours` (0: the first window) that ended taken."""
+  r = np.asarray(reasons)
+  if hours <= 0:
+    return float(np.mean(r[:window] == "taken"))
+  ends = np.cumsum(np.asarray(durations_s, dtype=float)[window:]) / 3600.0
+  last = window + int(np.searchsorted(ends, hours))
+  return float(np.mean(r[last - window + 1:last + 1] == "taken"))
+
+
+def read_kwy(path) -> tuple[list, list]:
+  """(durations in s, end reasons) of a `.kwy` episode log: the server's (duration in cycles,
+  reason t or o) or ours (duration in s, reason taken, out or time)."""
+  durations, reasons = [], []
+  server = {"t": "taken", "o": "out"}
+  with open(path) as f:
+    for n, line in enumerate(f, 1):
+      if not line.strip() or line.startswith("#"):
+        continue
+      fields = line.split()
+      try:
+        if len(fields) != 5 or fields[4] not in (*server, "taken", "out", "time"):
+          raise ValueError
+        if fields[4] in server:
+          durations.append(int(fields[3]) / 10.0)
+          reasons.append(server[fields[4]])
+        else:
+          durations.append(float(fields[3]))
+          reasons.append(fields[4])
+      except ValueError:
+        raise ValueError(f"{path}:{n} is not a .kwy episode line: {line.strip()!r}") from None
+  return durations, reasons

@@ -1,0 +1,67 @@
+"""The framework's winsum windows and .kwy logs, as our comparison with its run reads them."""
+
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+from keepaway_mj.experiments import reference
+
+SCRIPT = pathlib.Path(__file__).parents[1] / "scripts" / "framework_reference.py"
+
+
+def test_winsum_windows_end_hours_after_the_first_window():
+  # 1,000 episodes of 3.6 s fill the first hour; then 36 s episodes, 100 an hour.
+  d = [3.6] * 1000 + [36.0] * 1000
+  w = reference.winsum(d, hours=(0, 1, 3))
+  assert w[0] == pytest.approx(3.6)
+  # One hour after the first window: its last 100 episodes are the 36 s ones.
+  assert w[1] == pytest.approx((900 * 3.6 + 100 * 36.0) / 1000)
+  assert w[3] == pytest.approx((700 * 3.6 + 300 * 36.0) / 1000)
+  assert 20 not in reference.winsum(d, hours=(20,))        # past the curve's end
+
+
+def test_winsum_needs_a_whole_window():
+  with pytest.raises(ValueError, match="shorter than the 1000-episode window"):
+    reference.winsum([5.0] * 999)
+
+
+def test_taken_share_reads_the_same_window():
+  d = [3.6] * 1000 + [36.0] * 1000
+  reasons = ["out"] * 1000 + ["taken"] * 1000
+  assert reference.taken_share(reasons) == 0.0
+  assert reference.taken_share(reasons, hours=1, durations_s=d) == pytest.approx(0.1)
+
+
+def test_read_kwy_takes_the_server_log_and_ours(tmp_path):
+  server = tmp_path / "server.kwy"
+  server.write_text("# Keepers: 3\n1\t0\t2\t2\to\n2\t2\t28\t26\tt\n")
+  assert reference.read_kwy(server) == ([0.2, 2.6], ["out", "taken"])
+  ours = tmp_path / "ours.kwy"
+  ours.write_text("# episode start_cycle end_cycle duration_s end_reason\n0 0 31 3.1 taken\n")
+  assert reference.read_kwy(ours) == ([3.1], ["taken"])
+  bad = tmp_path / "bad.kwy"
+  bad.write_text("1 0 2 2 x\n")
+  with pytest.raises(ValueError, match="bad.kwy:1 is not a .kwy episode line"):
+    reference.read_kwy(bad)
+
+
+
+def test_the_script_sets_a_run_beside_the_framework(tmp_path):
+  # A run's curve.csv, as a learning run writes it: 2,000 episodes, the second 1,000 longer.
+  run = tmp_path / "sweep" / "setting" / "seed_0"
+  run.mkdir(parents=True)
+  rows = [(e, 0.0, 3.6 if e < 1000 else 36.0, "taken" if e < 500 else "out") for e in range(2000)]
+  run.joinpath("curve.csv").write_text(
+      "episode,sim_hours,duration_s,end_reason\n" + "".join(f"{e},{h},{d},{r}\n" for e, h, d, r in rows))
+  (run / "greedy").mkdir()
+  out = subprocess.run([sys.executable, str(SCRIPT), str(tmp_path / "sweep")], capture_output=True,
+                       text=True, check=True).stdout
+  ours = next(line for line in out.splitlines() if line.startswith("| ours"))
+  cells = [c.strip() for c in ours.strip("|").split("|")]
+  assert cells[0] == "ours (1 run)"
+  assert cells[1] == "3.60 s"                                   # the first window
+  assert cells[2] == f"{(700 * 3.6 + 300 * 36.0) / 1000:.2f} s"  # 3 h after it
+  assert cells[7] == "3.60 s" and cells[8] == "50%"             # first 500; taken in the first 1,000
+  assert "| framework (tools/example.kwy) | 7.02 s |" in out

@@ -52,7 +52,7 @@ def hours_bar(total: float, digits: int, **kwargs):
       return super().update(max(0.0, min(n, self.total - self.n)))
 
   return HoursBar(total=total, unit="sim h", bar_format="{l_bar}{bar}| {n:.%df}/{total:.%df} sim h "
-                  "[{elapsed}<{remaining}]" % (digits, digits), **kwargs)
+                  "[{elapsed}<{remaining}{postfix}]" % (digits, digits), **kwargs)
 
 
 def rerun_recording(path, name: str):

@@ -307,6 +307,32 @@ def test_each_kind_of_job_is_rehearsed_once_here_before_any_worker_starts(tmp_pa
   assert events[:4] == [("rehearse", f) for f in rehearsed] and events[4][0] == "submit"
 
 
+def test_a_progress_bar_says_so_while_the_rehearsal_compiles(tmp_path, monkeypatch):
+  """The rehearsal can take half a minute on a cold cache with the bar at 0%: the bar says
+  why, and the note is gone when the workers start."""
+  events = []
+  monkeypatch.setattr(sweep.LearnJob, "rehearse", lambda job, folder: events.append("rehearse"))
+  monkeypatch.setattr(sweep.BenchmarkJob, "rehearse", lambda job, folder: events.append("rehearse"))
+
+  class Bar:
+    def update(self, hours):
+      pass
+
+    def set_postfix_str(self, text):
+      events.append(("note", text))
+
+  class Engine:
+    def submit(self, key, job):
+      events.append("submit")
+      raise RuntimeError("stop here")
+
+  config = sweep.SweepConfig(grid=("alpha=0.125",), seeds=1, hours=0.03, out=str(tmp_path))
+  with pytest.raises(RuntimeError, match="stop here"):
+    sweep.run(config, progress=Bar(), engine=Engine())
+  assert events[0][0] == "note" and "rehearsing" in events[0][1]
+  assert events[1:3] == ["rehearse", "rehearse"] and events[3:] == [("note", ""), "submit"]
+
+
 def test_rehearsing_plays_a_moment_of_a_run_and_of_a_benchmark():
   jobs = sweep.plan(sweep.SweepConfig(grid=("alpha=0.125",), seeds=2, hours=15.0),
                     {"alpha_0.125": {"alpha": 0.125}})

@@ -275,10 +275,19 @@ def run(config: RunsConfig, settings: dict | None = None, policies=("hand",), pr
     todo = [(key, job) for key, job in jobs.items() if key not in done]
     lost = []
     if todo:
+      # On a cold cache the rehearsal compiles for half a minute; say so beside the bar.
+      _note(progress, "rehearsing each kind of job first (compiling, on a cold cache)")
       _rehearse(todo)
+      _note(progress, "")
       engine = engine or ENGINES[config.engine](root, config.workers, config.address)
       lost = engines.execute(todo, root, engine, progress, done)
     return summarize(config, settings, policies, jobs, lost, title)
+
+
+def _note(progress, text: str) -> None:
+  """Shows `text` beside a tqdm progress bar (other progress objects only count hours)."""
+  if hasattr(progress, "set_postfix_str"):
+    progress.set_postfix_str(text)
 
 
 REHEARSAL_HOURS = 0.005      # 180 cycles: a few episodes, their decisions and a checkpoint

@@ -34,9 +34,8 @@ def measure(durations, reasons) -> dict:
   windows = reference.winsum(durations)
   return {**{f"{h} h": s for h, s in windows.items()},
           "first 500": sum(durations[:500]) / min(500, len(durations)),
-          "taken, first 1,000": reference.taken_share(reasons),
-          "taken at 15 h": (reference.taken_share(reasons, hours=15, durations_s=durations)
-                            if 15 in windows else float("nan"))}
+          "taken, first 1,000": reference.taken_share(reasons, durations),
+          "taken at 15 h": reference.taken_share(reasons, durations, hours=15)}
 
 
 def cell(column: str, value: float, half: float = float("nan")) -> str:

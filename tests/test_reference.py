@@ -1,5 +1,6 @@
 """The framework's winsum windows and .kwy logs, as our comparison with its run reads them."""
 
+import math
 import pathlib
 import subprocess
 import sys
@@ -30,8 +31,9 @@ def test_winsum_needs_a_whole_window():
 def test_taken_share_reads_the_same_window():
   d = [3.6] * 1000 + [36.0] * 1000
   reasons = ["out"] * 1000 + ["taken"] * 1000
-  assert reference.taken_share(reasons) == 0.0
-  assert reference.taken_share(reasons, hours=1, durations_s=d) == pytest.approx(0.1)
+  assert reference.taken_share(reasons, d) == 0.0
+  assert reference.taken_share(reasons, d, hours=1) == pytest.approx(0.1)
+  assert math.isnan(reference.taken_share(reasons, d, hours=20))      # past the curve's end
 
 
 def test_read_kwy_takes_the_server_log_and_ours(tmp_path):

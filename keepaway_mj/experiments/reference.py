@@ -19,29 +19,34 @@ FRAMEWORK = {"window_s": {0: 7.02, 3: 8.75, 6: 9.70, 9: 10.03, 12: 11.21, 15: 11
              "first_500_s": 6.44, "taken_first_1000": 0.17, "taken_15h": 0.08}
 
 
-def winsum(durations_s, window: int = WINDOW, hours=HOURS) -> dict:
-  """{hours: mean of the `window` episodes whose last one ends that many hours after the
-  first window's end}, as the framework's winsum plots it; hours past the curve are left out."""
+def window_end(durations_s, hours: float, window: int = WINDOW):
+  """The index of the last episode of winsum's window at `hours` since the first window ended
+  (0: the first window), or None past the curve's end."""
   d = np.asarray(durations_s, dtype=float)
   if len(d) < window:
     raise ValueError(f"a curve of {len(d)} episodes is shorter than the {window}-episode window")
-  ends = np.cumsum(d[window:]) / 3600.0      # hours after the first window, at each later episode
-  out = {}
-  for h in hours:
-    last = window - 1 if h <= 0 else window + int(np.searchsorted(ends, h))
-    if last < len(d):
-      out[h] = float(d[last - window + 1:last + 1].mean())
-  return out
-
-
-def taken_share(reasons, window: int = WINDOW, hours: float = 0.0, durations_s=None) -> float:
-  """The share of the winsum window at `hours` (0: the first window) that ended taken."""
-  r = np.asarray(reasons)
   if hours <= 0:
-    return float(np.mean(r[:window] == "taken"))
-  ends = np.cumsum(np.asarray(durations_s, dtype=float)[window:]) / 3600.0
+    return window - 1
+  ends = np.cumsum(d[window:]) / 3600.0      # hours after the first window, at each later episode
   last = window + int(np.searchsorted(ends, hours))
-  return float(np.mean(r[last - window + 1:last + 1] == "taken"))
+  return last if last < len(d) else None
+
+
+def winsum(durations_s, window: int = WINDOW, hours=HOURS) -> dict:
+  """{hours: mean duration of winsum's window there}, as the framework's winsum plots it;
+  hours past the curve's end are left out."""
+  d = np.asarray(durations_s, dtype=float)
+  lasts = {h: window_end(d, h, window) for h in hours}
+  return {h: float(d[last - window + 1:last + 1].mean()) for h, last in lasts.items()
+          if last is not None}
+
+
+def taken_share(reasons, durations_s, hours: float = 0.0, window: int = WINDOW) -> float:
+  """The share of winsum's window at `hours` that ended taken (nan past the curve's end)."""
+  last = window_end(durations_s, hours, window)
+  if last is None:
+    return float("nan")
+  return float(np.mean(np.asarray(reasons)[last - window + 1:last + 1] == "taken"))
 
 
 def read_kwy(path) -> tuple[list, list]:

@@ -11,6 +11,7 @@ the first 500 episodes and the share of episodes taken, beside the framework's
 """
 
 import argparse
+import math
 import pathlib
 
 from keepaway_mj.experiments import learning, reference, statistics
@@ -38,13 +39,11 @@ def measure(durations, reasons) -> dict:
           "taken at 15 h": reference.taken_share(reasons, durations, hours=15)}
 
 
-def cell(column: str, value: float, half: float = float("nan")) -> str:
+def cell(column: str, value: float, half: float = math.nan) -> str:
   """A table cell: seconds to 2 decimals, shares in whole per cent, with ± half if known."""
-  scale, digits, unit = (100, 0, "%") if column.startswith("taken") else (1, 2, " s")
-  text = f"{value * scale:.{digits}f}"
-  if half == half:
-    text += f" ± {half * scale:.{digits}f}"
-  return text + unit
+  if column.startswith("taken"):
+    return statistics.format_interval(100 * value, 100 * half, "%", 0)
+  return statistics.format_interval(value, half)
 
 
 def main():
@@ -64,7 +63,7 @@ def main():
   print("| framework (tools/example.kwy) | " + " | ".join(cell(c, theirs[c]) for c in columns) + " |")
   ours = []
   for c in columns:
-    values = [m[c] for m in measured if c in m and m[c] == m[c]]
+    values = [m[c] for m in measured if c in m and not math.isnan(m[c])]
     if not values:
       ours.append("—")
       continue

@@ -10,6 +10,8 @@ its run.  `FRAMEWORK` holds the numbers of its log (13,749 episodes, 41.5 hours)
 
 import numpy as np
 
+from keepaway_mj.tasks import coach
+
 WINDOW = 1000
 HOURS = (0, 3, 6, 9, 12, 15)
 
@@ -54,13 +56,14 @@ def read_kwy(path) -> tuple[list, list]:
   reason t or o) or ours (duration in s, reason taken, out or time)."""
   durations, reasons = [], []
   server = {"t": "taken", "o": "out"}
+  ours = (*coach.END_REASONS[1:], "time")      # the coach's, and the task's time limit
   with open(path) as f:
     for n, line in enumerate(f, 1):
       if not line.strip() or line.startswith("#"):
         continue
       fields = line.split()
       try:
-        if len(fields) != 5 or fields[4] not in (*server, "taken", "out", "time"):
+        if len(fields) != 5 or fields[4] not in (*server, *ours):
           raise ValueError
         if fields[4] in server:
           durations.append(int(fields[3]) / 10.0)

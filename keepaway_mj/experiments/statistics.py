@@ -52,6 +52,13 @@ def band(curves, grid, level: float = LEVEL) -> tuple[np.ndarray, np.ndarray]:
   return mean, t * y.std(axis=0, ddof=1) / math.sqrt(len(y))
 
 
+def format_interval(mean: float, half: float, unit: str = " s", digits: int = 2) -> str:
+  """A mean with its interval as a table shows it: "13.58 ± 0.24 s" (no "±" if half is nan)."""
+  if math.isnan(half):
+    return f"{mean:.{digits}f}{unit}"
+  return f"{mean:.{digits}f} ± {half:.{digits}f}{unit}"
+
+
 def format_p(p: float) -> str:
   """A p-value as a table shows it: "< 0.001" below a thousandth."""
   if math.isnan(p):

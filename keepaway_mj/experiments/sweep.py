@@ -378,22 +378,16 @@ def _csv(rows: list, first: list) -> str:
   return out.getvalue()
 
 
-def _pm(mean: float, half: float, unit: str = " s", digits: int = 2) -> str:
-  if math.isnan(half):
-    return f"{mean:.{digits}f}{unit}"
-  return f"{mean:.{digits}f} ± {half:.{digits}f}{unit}"
-
-
 def markdown(result: dict) -> str:
   """summary.md: one row per setting, means over seeds with 95% t-intervals."""
   window = result["summary"][0]["window"] if result["summary"] else 0
   lines = [f"| setting | seeds | last {window:,} episodes | greedy | hand-coded | "
            "last / hand-coded | Welch p vs hand-coded |", "|---|---|---|---|---|---|---|"]
   for r in result["summary"]:
-    lines.append(f"| {r['setting']} | {r['seeds']} | {_pm(r['final_mean'], r['final_ci95'])} | "
-                 f"{_pm(r['greedy_mean'], r['greedy_ci95'])} | "
-                 f"{_pm(r['hand_mean'], r['hand_ci95'])} | "
-                 f"{_pm(r['final_over_hand_mean'], r['final_over_hand_ci95'], '')} | "
+    lines.append(f"| {r['setting']} | {r['seeds']} | {statistics.format_interval(r['final_mean'], r['final_ci95'])} | "
+                 f"{statistics.format_interval(r['greedy_mean'], r['greedy_ci95'])} | "
+                 f"{statistics.format_interval(r['hand_mean'], r['hand_ci95'])} | "
+                 f"{statistics.format_interval(r['final_over_hand_mean'], r['final_over_hand_ci95'], '')} | "
                  f"{statistics.format_p(r['p_value'])} |")
   hours = result["config"]["hours"]
   lines += ["", f"Means over seeds with 95% t-intervals; {hours:g} simulated hours per run. "
@@ -429,9 +423,9 @@ def table(result: dict) -> str:
   """A plain-text table of the settings: means over seeds with 95% intervals."""
   header = {"setting": 28, "seeds": 5, "final": 15, "greedy": 15, "x hand": 13, "p": 8}
   lines = _aligned(header, (
-      [r["setting"], f"{r['seeds']:d}", _pm(r["final_mean"], r["final_ci95"]),
-       _pm(r["greedy_mean"], r["greedy_ci95"]),
-       _pm(r["final_over_hand_mean"], r["final_over_hand_ci95"], ""),
+      [r["setting"], f"{r['seeds']:d}", statistics.format_interval(r["final_mean"], r["final_ci95"]),
+       statistics.format_interval(r["greedy_mean"], r["greedy_ci95"]),
+       statistics.format_interval(r["final_over_hand_mean"], r["final_over_hand_ci95"], ""),
        statistics.format_p(r["p_value"])]
       for r in result["summary"]))
   bench = "; ".join(f"{t}: " + ", ".join(f"{POLICIES.label(p)} {b['mean_s']:.2f} s"

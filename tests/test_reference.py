@@ -67,3 +67,33 @@ def test_the_script_sets_a_run_beside_the_framework(tmp_path):
   assert cells[2] == f"{(700 * 3.6 + 300 * 36.0) / 1000:.2f} s"  # 3 h after it
   assert cells[7] == "3.60 s" and cells[8] == "50%"             # first 500; taken in the first 1,000
   assert "| framework (tools/example.kwy) | 7.02 s |" in out
+
+
+SUMMARY = pathlib.Path(__file__).parents[1] / "scripts" / "kwy_summary.py"
+
+
+def test_kwy_summary_reads_server_and_our_logs_alike(tmp_path):
+  # The server counts cycles: 20, 40 and 60 cycles are 2, 4 and 6 s; two of three taken.
+  server = tmp_path / "server.kwy"
+  server.write_text("# Keepers: 3\n1\t0\t20\t20\tt\n2\t20\t60\t40\to\n3\t60\t120\t60\tt\n")
+  ours = tmp_path / "ours.kwy"
+  ours.write_text("# episode start_cycle end_cycle duration_s end_reason\n"
+                  "0 0 20 2.0 taken\n1 20 60 4.0 out\n2 60 120 6.0 taken\n")
+  out = subprocess.run([sys.executable, str(SUMMARY), str(server), str(ours)], capture_output=True,
+                       text=True, check=True).stdout
+  half = 4.303 * 2.0 / math.sqrt(3)          # t(0.975, 2) · sd / √n, sd = 2 s
+  for path in (server, ours):
+    row = next(line for line in out.splitlines() if line.startswith(f"| {path} "))
+    assert [c.strip() for c in row.strip("|").split("|")][1:] == [
+        "3", f"4.00 ± {half:.2f} s", "4.00 s", "67%"]
+
+
+def test_kwy_summary_refuses_a_broken_log(tmp_path):
+  bad = tmp_path / "bad.kwy"
+  bad.write_text("1 0 20 20 t\nnot an episode\n")
+  empty = tmp_path / "empty.kwy"
+  empty.write_text("# Keepers: 3\n")
+  for path, message in ((bad, "bad.kwy:2 is not a .kwy episode line"), (empty, "holds no episodes"),
+                        (tmp_path / "missing.kwy", "missing.kwy")):
+    run = subprocess.run([sys.executable, str(SUMMARY), str(path)], capture_output=True, text=True)
+    assert run.returncode != 0 and message in run.stderr and "Traceback" not in run.stderr

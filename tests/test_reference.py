@@ -49,7 +49,6 @@ def test_read_kwy_takes_the_server_log_and_ours(tmp_path):
     reference.read_kwy(bad)
 
 
-
 def test_the_script_sets_a_run_beside_the_framework(tmp_path):
   # A run's curve.csv, as a learning run writes it: 2,000 episodes, the second 1,000 longer.
   run = tmp_path / "sweep" / "setting" / "seed_0"
@@ -81,7 +80,7 @@ def test_kwy_summary_reads_server_and_our_logs_alike(tmp_path):
                   "0 0 20 2.0 taken\n1 20 60 4.0 out\n2 60 120 6.0 taken\n")
   out = subprocess.run([sys.executable, str(SUMMARY), str(server), str(ours)], capture_output=True,
                        text=True, check=True).stdout
-  half = 4.303 * 2.0 / math.sqrt(3)          # t(0.975, 2) · sd / √n, sd = 2 s
+  half = 1.96 * 2.0 / math.sqrt(3)           # the benchmarks' interval: 1.96 · sd / √n, sd = 2 s
   for path in (server, ours):
     row = next(line for line in out.splitlines() if line.startswith(f"| {path} "))
     assert [c.strip() for c in row.strip("|").split("|")][1:] == [

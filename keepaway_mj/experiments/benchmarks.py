@@ -33,8 +33,13 @@ class BenchmarksConfig(TaskConfig):
 
 def summarize(ends) -> dict:
   """Mean, 95% interval half-width, median and end reasons of episode durations (s)."""
-  d = np.array([e.duration_s for e in ends])
-  reasons = [e.reason for e in ends]
+  return describe([e.duration_s for e in ends], [e.reason for e in ends])
+
+
+def describe(durations_s, reasons) -> dict:
+  """`summarize` of durations (s) and end reasons, as a `.kwy` log gives them."""
+  d = np.array(durations_s, dtype=float)
+  reasons = list(reasons)
   return {"mean_s": float(d.mean()),
           "ci95_s": float(1.96 * d.std(ddof=1) / math.sqrt(len(d))) if len(d) > 1 else math.nan,
           "median_s": float(np.median(d)), "episodes": len(d),

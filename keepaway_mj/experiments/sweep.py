@@ -383,11 +383,11 @@ def markdown(result: dict) -> str:
   window = result["summary"][0]["window"] if result["summary"] else 0
   lines = [f"| setting | seeds | last {window:,} episodes | greedy | hand-coded | "
            "last / hand-coded | Welch p vs hand-coded |", "|---|---|---|---|---|---|---|"]
+  pm = statistics.format_interval
   for r in result["summary"]:
-    lines.append(f"| {r['setting']} | {r['seeds']} | {statistics.format_interval(r['final_mean'], r['final_ci95'])} | "
-                 f"{statistics.format_interval(r['greedy_mean'], r['greedy_ci95'])} | "
-                 f"{statistics.format_interval(r['hand_mean'], r['hand_ci95'])} | "
-                 f"{statistics.format_interval(r['final_over_hand_mean'], r['final_over_hand_ci95'], '')} | "
+    lines.append(f"| {r['setting']} | {r['seeds']} | {pm(r['final_mean'], r['final_ci95'])} | "
+                 f"{pm(r['greedy_mean'], r['greedy_ci95'])} | {pm(r['hand_mean'], r['hand_ci95'])} | "
+                 f"{pm(r['final_over_hand_mean'], r['final_over_hand_ci95'], '')} | "
                  f"{statistics.format_p(r['p_value'])} |")
   hours = result["config"]["hours"]
   lines += ["", f"Means over seeds with 95% t-intervals; {hours:g} simulated hours per run. "
@@ -422,10 +422,11 @@ def seeds_table(result: dict) -> str:
 def table(result: dict) -> str:
   """A plain-text table of the settings: means over seeds with 95% intervals."""
   header = {"setting": 28, "seeds": 5, "final": 15, "greedy": 15, "x hand": 13, "p": 8}
+  pm = statistics.format_interval
   lines = _aligned(header, (
-      [r["setting"], f"{r['seeds']:d}", statistics.format_interval(r["final_mean"], r["final_ci95"]),
-       statistics.format_interval(r["greedy_mean"], r["greedy_ci95"]),
-       statistics.format_interval(r["final_over_hand_mean"], r["final_over_hand_ci95"], ""),
+      [r["setting"], f"{r['seeds']:d}", pm(r["final_mean"], r["final_ci95"]),
+       pm(r["greedy_mean"], r["greedy_ci95"]),
+       pm(r["final_over_hand_mean"], r["final_over_hand_ci95"], ""),
        statistics.format_p(r["p_value"])]
       for r in result["summary"]))
   bench = "; ".join(f"{t}: " + ", ".join(f"{POLICIES.label(p)} {b['mean_s']:.2f} s"

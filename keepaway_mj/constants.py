@@ -82,6 +82,12 @@ class Constants(NamedTuple):
   hold_range_near: float
   hold_range_far: float
   mark_fraction: float
+  close_intercept_cycles: int
+  close_margin_share: float
+  close_dash_fraction: float
+  close_turn_fraction: float
+  close_heading: float
+  close_opponent_range: float
 
 
 def make(region: float = params.COACH.region) -> np.ndarray:
@@ -107,7 +113,8 @@ def _values(region: float) -> Constants:
                if f.name in Constants._fields}
   framework.update(getopen_half_span=F.getopen_span * region / 2,
                    move_angle=math.radians(F.move_angle_deg),
-                   hold_offset=math.radians(F.hold_offset_deg))
+                   hold_offset=math.radians(F.hold_offset_deg),
+                   close_heading=math.radians(F.close_heading_deg))
   return Constants(
       **framework,
       **bodies,

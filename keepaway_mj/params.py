@@ -156,6 +156,15 @@ class Framework:
   hold_range_near: float = 10.0         # the body-line tolerance doubles beyond this distance ...
   hold_range_far: float = 20.0          # ... and triples beyond this one
   mark_fraction: float = 0.3            # a marking taker stands this far from its keeper toward the ball
+  # interceptClose (BasicPlayer.cc `interceptClose`, `collideWithBall`), which replaces the
+  # interception's command when the interception is fewer than 3 cycles away
+  # (WorldModelPredict.cc `predictCommandToInterceptBall`: `iMinCyclesBall < 3`).
+  close_intercept_cycles: int = 3
+  close_margin_share: float = 1.0 / 6.0  # the dash's target circle round the ball: radii + margin/6
+  close_dash_fraction: float = 0.95     # × kickable radius: one dash must end this near the ball
+  close_turn_fraction: float = 0.8      # × kickable radius: after a turn (or a brake) the ball this near
+  close_heading_deg: float = 25.0       # the body this near team-frame 0°: the turn is good enough
+  close_opponent_range: float = 3.0     # m: an opponent this near the player: dash to the ball at once
 
 
 FRAMEWORK = Framework()

@@ -17,7 +17,8 @@ from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.experiments.runner import Recorder, Runner
 from keepaway_mj.skills import FACE_BALL, GOTOBALL, HOLD, taker
 from keepaway_mj.skills.getopen import congestion, get_open, get_open_command, pass_blocked
-from keepaway_mj.skills.gotoball import ball_after, go_to_ball, intercept, reach_radius
+from keepaway_mj.skills.gotoball import (KEEPERS_FORWARD, TAKERS_FORWARD, ball_after, go_to_ball,
+                                         intercept, intercept_close, reach_radius)
 from keepaway_mj.skills.holdball import hold_ball
 from keepaway_mj.skills.kicking import freeze_ball, kick_to_spot
 from keepaway_mj.skills.look import neck_toward
@@ -147,7 +148,7 @@ def test_interception_time_is_what_the_players_own_commands_take(me, heading, ba
     if np.hypot(*(pos[0] - pos[1])) <= reach_radius(C):
       break
     go_to_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], pos[0, 0], pos[0, 1],
-               vel[0, 0], vel[0, 1], C, out)
+               vel[0, 0], vel[0, 1], KEEPERS_FORWARD, math.inf, C, out)
     assert out[0] in (DASH, TURN)
     send(env, 0, out)
   assert abs(cycles - t) <= 1, (cycles, t)
@@ -323,15 +324,16 @@ def takers_rows(env, strategy="framework-2005", direct=False):
   pos, vel, head = true_state(env)
   necks = env.physics.necks()
   facing = np.concatenate([[0.0], head])      # every body direction, as exact vision sees it
+  conf = np.ones(len(pos))                    # everything seen this cycle
   rows, skills = np.zeros((2, 4)), []
   for j in range(2):
     me = 4 + j
     if direct:
       speed = math.hypot(*vel[me])
-      skills.append(taker.TAKERS[strategy](me, pos, vel, facing, head[me - 1], necks[me - 1], 3, speed, C,
-                                           rows[j]))
+      skills.append(taker.TAKERS[strategy](me, pos, vel, facing, conf, head[me - 1],
+                                           necks[me - 1], 3, speed, C, rows[j]))
     else:
-      skills.append(taker.play(taker.number(strategy), me, pos, vel, facing, 1.0, head[me - 1],
+      skills.append(taker.play(taker.number(strategy), me, pos, vel, facing, conf, head[me - 1],
                                necks[me - 1], 3, C, rows[j]))
   return rows, skills
 

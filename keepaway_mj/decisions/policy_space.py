@@ -23,10 +23,11 @@ from keepaway_mj.decisions.state_variables import state_variables
 from keepaway_mj.skills import DECIDE, FIND_BALL, GETOPEN, GOTOBALL, HOLD, PASS
 from keepaway_mj.skills import worldmodel
 from keepaway_mj.skills.getopen import get_open_command
-from keepaway_mj.skills.gotoball import intercept
+from keepaway_mj.skills.gotoball import (KEEPERS_FORWARD, intercept, intercept_command,
+                                         nearest_known_distance)
 from keepaway_mj.skills.holdball import hold_ball
 from keepaway_mj.skills.look import align_neck, neck_toward, scan_neck, search_ball
-from keepaway_mj.skills.movement import NONE, move_to
+from keepaway_mj.skills.movement import NONE
 from keepaway_mj.skills.passball import pass_ball
 from keepaway_mj.skills import taker
 from keepaway_mj.skills.taker import nearest
@@ -88,7 +89,9 @@ def forward_command(me, pos, vel, conf, heading, neck, keepers, passing_to, c, o
     # A teammate gets there sooner: get open for a pass from where it will take the ball.
     return _get_open(me, pos, vel, heading, neck, speed, lead_x, lead_y, keepers, c, out)
   # GoToBall (`go_to_ball`) toward the interception already found above, not searched again.
-  move_to(mx, my, mvx, mvy, heading, my_x, my_y, True, c, out)
+  opp_distance = nearest_known_distance(pos, conf, mx, my, keepers + 1, pos.shape[0], c)
+  intercept_command(my_t, my_x, my_y, mx, my, mvx, mvy, heading, bx, by, bvx, bvy,
+                    KEEPERS_FORWARD, opp_distance, c, out)
   neck_toward(heading, neck, speed, ball_angle, c, out)
   return GOTOBALL
 
@@ -136,7 +139,7 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepe
         states[i], teammates[i] = state_variables(pos, me, keepers)
         deciding += 1
     else:
-      modes[i] = taker.play(takers_strategy, me, pos, vel, belief_heading[i], confidence[i, 0],
+      modes[i] = taker.play(takers_strategy, me, pos, vel, belief_heading[i], confidence[i],
                             heading[i], neck[i], keepers, c, rows[i])
     send_row(i, rows, belief_pos, heading, c, kicked, command, power, direction, neck_out)
   return deciding

@@ -5,6 +5,11 @@ under decay; for each coming cycle t the player's own moveToPos commands toward 
 ball's position at t are simulated, and the first t at which the player would have
 the ball within reach is the interception.  The same search answers "who gets there
 first" for every player.
+
+When the interception is fewer than 3 cycles away the command comes from the framework's
+`interceptClose` instead, if it has one (`predictCommandToInterceptBall`): a dash that
+puts the ball in reach next cycle, or a turn toward the team's 0° heading that leaves it
+in reach, or a collision with the ball, or a braking dash; see `intercept_close`.
 """
 
 import math
@@ -12,7 +17,13 @@ import math
 import numpy as np
 from numba import njit
 
-from keepaway_mj.skills.movement import TURN, advance, move_to
+from keepaway_mj.server import wrap_angle
+from keepaway_mj.skills.movement import TURN, advance, dash_along, move_to, turn_toward
+
+# Team-frame 0° in the server's frame.  The framework's left team (the keepers) plays in the
+# server's coordinates, the right team (the takers) in them turned 180°; interceptClose wants
+# to end facing its team's 0° and prefers the dash target with the larger team-frame x.
+KEEPERS_FORWARD, TAKERS_FORWARD = 0.0, math.pi
 
 
 @njit(cache=True)
@@ -93,8 +104,185 @@ def intercept(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_v
 
 
 @njit(cache=True)
-def go_to_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c, out):
-  """Fills `out` with the command toward the interception point; returns the cycles it needs."""
-  t, x, y = intercept(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c)
+def nearest_known_distance(pos, conf, x, y, first, last, c):
+  """Distance from (x, y) to the nearest of objects [first, last) believed with at least the
+  known confidence (the framework's `getClosestInSetTo`); inf if there is none."""
+  best = math.inf
+  for j in range(first, last):
+    if conf[j] >= c.known_confidence:
+      best = min(best, math.sqrt((pos[j, 0] - x) ** 2 + (pos[j, 1] - y) ** 2))
+  return best
+
+
+@njit(cache=True)
+def _dash_to(x, y, vx, vy, heading, tx, ty, c, out):
+  """dashToPoint(T, 1): fills `out` with the dash that covers the distance to (tx, ty) along the
+  body this cycle (at most the top speed); returns where the player ends, by `advance`."""
+  ahead = (tx - x) * math.cos(heading) + (ty - y) * math.sin(heading)
+  dash_along(heading, vx, vy, min(ahead, c.player_speed_max), c, out)
+  nx, ny, _, _, _ = advance(x, y, vx, vy, heading, out, c)
+  return nx, ny
+
+
+@njit(cache=True)
+def _within(x, y, px, py, distance):
+  return (x - px) ** 2 + (y - py) ** 2 < distance * distance
+
+
+@njit(cache=True)
+def _collide_with_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy,
+                       forward, c, out):
+  """collideWithBall: fills `out` with a turn or dash after which the player touches the ball
+  next cycle (both stop dead, and the player can then turn at once); False if there is none.
+
+  It tries only with the ball within its speed plus the player's top speed.  The turn aims at
+  one metre toward team-frame 0° from the current position, judged (as turnBodyToPoint does)
+  from where the player coasts to; a turn leaves the player coasting, so it touches the ball
+  only if the coast does.
+  """
+  ball_speed = math.sqrt(ball_vx * ball_vx + ball_vy * ball_vy)
+  if (me_x - ball_x) ** 2 + (me_y - ball_y) ** 2 > (ball_speed + c.player_speed_max) ** 2:
+    return False
+  b1x, b1y = ball_x + ball_vx, ball_y + ball_vy
+  speed = math.sqrt(me_vx * me_vx + me_vy * me_vy)
+  turn_toward(heading, math.atan2(math.sin(forward) - me_vy, math.cos(forward) - me_vx), speed,
+              c, out)
+  if _within(me_x + me_vx, me_y + me_vy, b1x, b1y, c.touch):
+    return True
+  nx, ny = _dash_to(me_x, me_y, me_vx, me_vy, heading, b1x, b1y, c, out)
+  return _within(nx, ny, b1x, b1y, c.touch)
+
+
+@njit(cache=True)
+def intercept_close(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy,
+                    forward, opp_distance, c, out):
+  """interceptClose: fills `out[:3]` with a command that has the ball in reach within two
+  cycles, facing the team's 0° heading `forward` if it can; returns False (the framework's
+  CMD_ILLEGAL, `out` untouched) if it has none.
+
+  `opp_distance` is the distance to the nearest opponent believed known.  In the
+  framework's order:
+    1. a dash along the body to where the body line, from where the player coasts to, meets
+       the circle of radius 0.3 + 0.085 + 0.7/6 m round next cycle's ball (the crossing with
+       the larger team-frame x first), else a dash straight for the ball; kept if it ends
+       within 0.95 × 1.085 m of the ball;
+    2. with an opponent within 3 m, that dash;
+    3. else a turn toward team 0° that leaves the ball within 0.8 × 1.085 m next cycle, or
+       after a second turn the cycle after, taken at once if the body then lies within 25°;
+    4. else, facing more than 25° off, collideWithBall, or a braking dash that leaves the
+       ball within 0.8 × 1.085 m the cycle after;
+    5. else that turn (not within 25°), else that dash.
+  Beyond 3 × 1.0 + (1 + 0.94) × 2.7 + 1.085 m (the player's and the ball's top speeds) it has
+  none: the framework's branches for that case need the ball within 0.8 × 1.085 m in one or
+  two cycles, or a dash to it, which that distance rules out.
+
+  Dashes are predicted with the exact power the task carries out (the framework's commands
+  go out as whole numbers, ours do not).  The framework's geometry counts a line within
+  ~1e-5 m of touching the circle as one crossing and then tries an unset second point; that
+  sliver is taken here as two coincident crossings.
+  """
+  reach_limit = (3.0 * c.player_speed_max + (1.0 + c.ball_decay) * c.ball_speed_max
+                 + c.kickable_radius)
+  if (me_x - ball_x) ** 2 + (me_y - ball_y) ** 2 > reach_limit ** 2:
+    return False
+  speed = math.sqrt(me_vx * me_vx + me_vy * me_vy)
+  b1x, b1y = ball_x + ball_vx, ball_y + ball_vy
+  b2x, b2y = b1x + ball_vx * c.ball_decay, b1y + ball_vy * c.ball_decay
+  dash_near = c.close_dash_fraction * c.kickable_radius
+  turn_near = c.close_turn_fraction * c.kickable_radius
+  wrong_way = abs(wrap_angle(forward - heading)) > c.close_heading
+
+  collide, dash, turn, other = np.zeros(4), np.zeros(4), np.zeros(4), np.zeros(4)
+  can_collide = _collide_with_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx,
+                                   ball_vy, forward, c, collide)
+
+  # 1. One dash: the body line from the coast point, against the circle round the ball.
+  ux, uy = math.cos(heading), math.sin(heading)
+  px, py = me_x + me_vx, me_y + me_vy
+  wx, wy = b1x - px, b1y - py
+  along = wx * ux + wy * uy
+  radius = c.player_radius + c.ball_radius + c.close_margin_share * c.kickable_margin
+  disc = radius * radius - (wx * wx + wy * wy - along * along)
+  can_dash = False
+  if disc >= 0.0:
+    # The larger team-frame x first; on a line along team-frame y (Geometry.cc's "vertical"
+    # line, |cos| < 1e-4) the larger team-frame y.
+    lead = math.cos(heading - forward)
+    if abs(lead) < 1e-4:
+      lead = math.sin(heading - forward)
+    root = math.copysign(math.sqrt(disc), lead)
+    for s in (along + root, along - root):
+      nx, ny = _dash_to(me_x, me_y, me_vx, me_vy, heading, px + s * ux, py + s * uy, c, dash)
+      if _within(nx, ny, b1x, b1y, dash_near):
+        can_dash = True
+        break
+  if not can_dash:
+    nx, ny = _dash_to(me_x, me_y, me_vx, me_vy, heading, b1x, b1y, c, dash)
+    can_dash = _within(nx, ny, b1x, b1y, dash_near)
+
+  # 2. An opponent close: no time to turn.
+  if opp_distance < c.close_opponent_range and can_dash:
+    out[:3] = dash[:3]
+    return True
+
+  # 3. Turn toward team 0° (from the coast point that is the heading itself), once or twice.
+  turn_toward(heading, forward, speed, c, turn)
+  x1, y1, vx1, vy1, h1 = advance(me_x, me_y, me_vx, me_vy, heading, turn, c)
+  can_turn = False
+  if _within(x1, y1, b1x, b1y, turn_near):
+    can_turn = True
+    if abs(wrap_angle(forward - h1)) < c.close_heading:
+      out[:3] = turn[:3]
+      return True
+  turn_toward(h1, forward, math.sqrt(vx1 * vx1 + vy1 * vy1), c, other)
+  x2, y2, _, _, h2 = advance(x1, y1, vx1, vy1, h1, other, c)
+  if _within(x2, y2, b2x, b2y, turn_near):
+    can_turn = True
+    if abs(wrap_angle(forward - h2)) < c.close_heading:
+      out[:3] = turn[:3]
+      return True
+
+  # 4. Facing the wrong way: stop against the ball, or brake to turn next cycle.
+  if wrong_way and can_collide:
+    out[:3] = collide[:3]
+    return True
+  if wrong_way:
+    nx, ny = _dash_to(me_x, me_y, me_vx, me_vy, heading, me_x, me_y, c, other)
+    if _within(nx, ny, b2x, b2y, turn_near):
+      out[:3] = other[:3]
+      return True
+
+  # 5. Whatever worked.
+  if can_turn:
+    out[:3] = turn[:3]
+    return True
+  if can_dash:
+    out[:3] = dash[:3]
+    return True
+  return False
+
+
+@njit(cache=True)
+def intercept_command(t, x, y, me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx,
+                      ball_vy, forward, opp_distance, c, out):
+  """Fills `out` with the command toward interception (t, x, y): interceptClose's when it is
+  fewer than 3 cycles away and it has one (`intercept_close`'s arguments), else moveToPos's."""
+  if t < c.close_intercept_cycles and intercept_close(
+      me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, forward,
+      opp_distance, c, out):
+    return
   move_to(me_x, me_y, me_vx, me_vy, heading, x, y, True, c, out)
+
+
+@njit(cache=True)
+def go_to_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, forward,
+               opp_distance, c, out):
+  """Fills `out` with the command toward the interception point; returns the cycles it needs.
+
+  `forward` is the team's 0° heading (`KEEPERS_FORWARD` or `TAKERS_FORWARD`) and
+  `opp_distance` the distance to the nearest known opponent, both for `intercept_close`.
+  """
+  t, x, y = intercept(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c)
+  intercept_command(t, x, y, me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy,
+                    forward, opp_distance, c, out)
   return t

@@ -22,7 +22,7 @@ from numba import njit
 
 from keepaway_mj.registry import Registry
 from keepaway_mj.skills import FACE_BALL, FIND_BALL, GOTOBALL, HOLD, MARK
-from keepaway_mj.skills.gotoball import go_to_ball
+from keepaway_mj.skills.gotoball import TAKERS_FORWARD, go_to_ball, nearest_known_distance
 from keepaway_mj.skills.holdball import hold_ball
 from keepaway_mj.skills.look import align_neck, neck_toward, search_ball
 from keepaway_mj.skills.movement import move_to, turn_toward
@@ -56,7 +56,7 @@ def rank_to_ball(pos, me, first, last):
 
 
 @njit(cache=True)
-def _hold_or_go(me, pos, vel, facing, heading, keepers, c, out):
+def _hold_or_go(me, pos, vel, facing, conf, heading, keepers, c, out):
   """Holds a kickable ball away from the keeper nearest it (holdBall(0.3)), or goes to the
   ball; the skill."""
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
@@ -66,23 +66,31 @@ def _hold_or_go(me, pos, vel, facing, heading, keepers, c, out):
     hold_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1],
               c.taker_hold_distance, c, out, facing[opp])
     return HOLD
-  go_to_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c, out)
+  _go(me, pos, vel, conf, heading, keepers, c, out)
   return GOTOBALL
+
+
+@njit(cache=True)
+def _go(me, pos, vel, conf, heading, keepers, c, out):
+  """GoToBall for taker object `me`, whose opponents are the keepers (objects 1..keepers)."""
+  mx, my = pos[me, 0], pos[me, 1]
+  go_to_ball(mx, my, vel[me, 0], vel[me, 1], heading, pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1],
+             TAKERS_FORWARD, nearest_known_distance(pos, conf, mx, my, 1, keepers + 1, c), c, out)
 
 
 @TAKERS.add("paper-2001", label="every taker goes to the ball (2001 paper)")
 @njit(cache=True)
-def paper_2001(me, pos, vel, facing, heading, neck, keepers, speed, c, out):
+def paper_2001(me, pos, vel, facing, conf, heading, neck, keepers, speed, c, out):
   """Fills `out` with taker object `me`'s command from its beliefs; returns its skill."""
   mx, my = pos[me, 0], pos[me, 1]
-  skill = _hold_or_go(me, pos, vel, facing, heading, keepers, c, out)
+  skill = _hold_or_go(me, pos, vel, facing, conf, heading, keepers, c, out)
   neck_toward(heading, neck, speed, math.atan2(pos[0, 1] - my, pos[0, 0] - mx), c, out)
   return skill
 
 
 @TAKERS.add("framework-2005", label="nearest holds, second faces the ball, others mark (2005)")
 @njit(cache=True)
-def framework_2005(me, pos, vel, facing, heading, neck, keepers, speed, c, out):
+def framework_2005(me, pos, vel, facing, conf, heading, neck, keepers, speed, c, out):
   """Fills `out` with taker object `me`'s command from its beliefs; returns its skill."""
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
   bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
@@ -90,7 +98,7 @@ def framework_2005(me, pos, vel, facing, heading, neck, keepers, speed, c, out):
   rank = rank_to_ball(pos, me, takers_from, pos.shape[0])
   ball_angle = math.atan2(by - my, bx - mx)
   if rank == 0:
-    skill = _hold_or_go(me, pos, vel, facing, heading, keepers, c, out)
+    skill = _hold_or_go(me, pos, vel, facing, conf, heading, keepers, c, out)
   elif rank == 1:
     # The framework's test: the player nearest the ball, of either side (me included), is
     # another taker, within kicking range; with a keeper nearer it goes for the ball too.
@@ -100,7 +108,7 @@ def framework_2005(me, pos, vel, facing, heading, neck, keepers, speed, c, out):
       turn_toward(heading, ball_angle, speed, c, out)
       skill = FACE_BALL
     else:
-      go_to_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c, out)
+      _go(me, pos, vel, conf, heading, keepers, c, out)
       skill = GOTOBALL
   else:
     holder = nearest(pos, bx, by, 1, takers_from, -1)
@@ -120,19 +128,20 @@ def number(name: str) -> int:
 
 
 @njit(cache=True)
-def play(strategy, me, pos, vel, facing, ball_conf, heading, neck, keepers, c, out):
+def play(strategy, me, pos, vel, facing, conf, heading, neck, keepers, c, out):
   """Taker `me`'s command by strategy number `strategy`, which plays only while the
-  taker believes it knows where the ball is; else it searches for the ball.
+  taker believes it knows where the ball is; else it searches for the ball.  `conf` holds
+  the taker's confidence in every object.
 
   A branch per strategy, not a function argument: numba would spend about 4 µs a
   call resolving one, and caches no closure over one across processes.
   """
   mvx, mvy = vel[me, 0], vel[me, 1]
   speed = math.sqrt(mvx * mvx + mvy * mvy)
-  if ball_conf < c.lost_confidence:
+  if conf[0] < c.lost_confidence:
     search_ball(heading, speed, c, out)
     align_neck(neck, c, out)
     return FIND_BALL
   if strategy == 0:
-    return paper_2001(me, pos, vel, facing, heading, neck, keepers, speed, c, out)
-  return framework_2005(me, pos, vel, facing, heading, neck, keepers, speed, c, out)
+    return paper_2001(me, pos, vel, facing, conf, heading, neck, keepers, speed, c, out)
+  return framework_2005(me, pos, vel, facing, conf, heading, neck, keepers, speed, c, out)

@@ -161,6 +161,100 @@ def test_interception_past_the_horizon_says_so():
   np.testing.assert_allclose((x, y), ball_after(0.0, 0.0, 2.5, 0.0, t - 1, C))
 
 
+# interceptClose (BasicPlayer.cc): with the interception fewer than 3 cycles away it gives the
+# command.  Its tests: one dash must end within 0.95 × 1.085 m of next cycle's ball, a turn
+# within 0.8 × 1.085 m.
+CLOSE_DASH, CLOSE_TURN = 0.95 * KICKABLE, 0.8 * KICKABLE
+
+
+def close_command(ball, ball_v, me, me_v, heading, forward=KEEPERS_FORWARD, opp=math.inf):
+  out = np.zeros(4)
+  has = intercept_close(me[0], me[1], me_v[0], me_v[1], heading, ball[0], ball[1], ball_v[0],
+                        ball_v[1], forward, opp, C, out)
+  return has, out
+
+
+def test_intercept_close_dashes_to_a_ball_one_dash_away():
+  # At rest facing +x, the ball at rest at (1.2, 0.3): turning leaves it 1.24 m off, but the
+  # body line meets the 0.502 m circle round it at x = 1.60 (taken first, the larger x) and
+  # 0.80; the dash toward 1.60 is full power (0.6 m), which ends 0.67 m from the ball.
+  # (Were the ball rolling in to within 0.8 × 1.085 m, it would wait: a turn of 0°.)
+  ball, ball_v, me = (1.2, 0.3), (0.0, 0.0), (0.0, 0.0)
+  has, out = close_command(ball, ball_v, me, (0.0, 0.0), 0.0)
+  assert has and out[0] == DASH and out[1] == pytest.approx(1.0)
+  # GoToBall sends it: the interception is fewer than 3 cycles away.
+  row = np.zeros(4)
+  t = go_to_ball(*me, 0.0, 0.0, 0.0, *ball, *ball_v, KEEPERS_FORWARD, math.inf, C, row)
+  assert t < 3
+  np.testing.assert_array_equal(row, out)
+  env = field(ball, me, ball_v)
+  send(env, 0, out)
+  pos = env.physics.positions()
+  np.testing.assert_allclose(pos[1], [0.6, 0.0], atol=1e-9)
+  assert np.hypot(*(pos[0] - pos[1])) < CLOSE_DASH
+
+
+def test_intercept_close_turns_to_team_zero_unless_an_opponent_is_within_3_m():
+  # Facing north at rest; next cycle's ball at (0.45, 0.7), 0.83 m away: a turn to 0° (all
+  # at once at rest) leaves it within 0.8 × 1.085 m, so a keeper turns to face +x.  With an
+  # opponent within 3 m (bOppClose) it takes the dash instead: along the body line toward
+  # where it meets the circle round the ball (y = 0.92), full power.
+  ball, ball_v, me = (0.45, 1.2), (0.0, -0.5), (0.0, 0.0)
+  has, turn = close_command(ball, ball_v, me, (0.0, 0.0), math.pi / 2, opp=3.5)
+  assert has and turn[0] == TURN
+  env = field(ball, me, ball_v, heading=math.pi / 2)
+  send(env, 0, turn)
+  assert env.physics.headings()[0] == pytest.approx(0.0, abs=1e-9)
+  assert np.hypot(*(env.physics.positions()[0] - env.physics.positions()[1])) < CLOSE_TURN
+  has, dash = close_command(ball, ball_v, me, (0.0, 0.0), math.pi / 2, opp=2.9)
+  assert has and dash[0] == DASH and dash[1] == pytest.approx(1.0)
+  env = field(ball, me, ball_v, heading=math.pi / 2)
+  send(env, 0, dash)
+  pos = env.physics.positions()
+  np.testing.assert_allclose(pos[1], [0.0, 0.6], atol=1e-9)
+  assert np.hypot(*(pos[0] - pos[1])) < CLOSE_DASH
+  # A taker's 0° is the server's 180°: it turns to face −x.
+  has, turn = close_command(ball, ball_v, me, (0.0, 0.0), math.pi / 2, TAKERS_FORWARD)
+  assert has and turn[0] == TURN
+  env = field(ball, me, ball_v, heading=math.pi / 2)
+  send(env, 0, turn)
+  assert abs(env.physics.headings()[0]) == pytest.approx(math.pi, abs=1e-9)
+
+
+def test_intercept_close_prefers_the_crossing_with_the_larger_team_frame_x():
+  # With an opponent close it dashes.  Next cycle's ball at (0.6, 0.42): the body line (y = 0)
+  # meets the circle round it at x = 0.87 and 0.33, and either dash keeps the ball in reach.
+  # A keeper aims at 0.87 (full power, 0.6 m); for a taker, whose frame is turned 180°, the
+  # larger x is 0.33: it dashes just that far.
+  ball, ball_v, me = (1.2, 0.42), (-0.6, 0.0), (0.0, 0.0)
+  radius = C["player_radius"] + C["ball_radius"] + C["kickable_margin"] / 6
+  near = 0.6 - math.sqrt(radius ** 2 - 0.42 ** 2)
+  for forward, end in ((KEEPERS_FORWARD, 0.6), (TAKERS_FORWARD, near)):
+    has, out = close_command(ball, ball_v, me, (0.0, 0.0), 0.0, forward, opp=1.0)
+    assert has and out[0] == DASH
+    env = field(ball, me, ball_v)
+    send(env, 0, out)
+    pos = env.physics.positions()
+    np.testing.assert_allclose(pos[1], [end, 0.0], atol=1e-9)
+    assert np.hypot(*(pos[0] - pos[1])) < CLOSE_DASH
+
+
+def test_intercept_close_gives_no_command_beyond_its_range():
+  # 3 × the top player speed + (1 + 0.94) × 2.7 + 1.085 m: beyond it nothing can be in reach
+  # within two cycles.  Only a believed ball faster than the server allows tests the cut:
+  # next cycle's ball 0.5 m ahead, which a turn would otherwise take.
+  limit = 3 * C["player_speed_max"] + (1 + C["ball_decay"]) * C["ball_speed_max"] + KICKABLE
+  assert limit == pytest.approx(3 * params.PLAYER.speed_max + 1.94 * 2.7 + 1.085)
+  for distance, expected in ((limit - 0.01, True), (limit + 0.01, False)):
+    has, out = close_command((distance, 0.0), (0.5 - distance, 0.0), (0.0, 0.0), (0.0, 0.0),
+                             math.pi / 2)
+    assert has == expected
+    if not has:
+      np.testing.assert_array_equal(out, np.zeros(4))    # left as it was
+  # Nor has it one for a ball at rest 3 m away: GoToBall then moves toward it.
+  assert not close_command((3.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), 0.0)[0]
+
+
 def test_a_player_facing_away_turns_before_it_dashes():
   env = field([-15.0, -15.0], [0.0, 0.0], heading=math.pi)
   out, commands = np.zeros(4), []

@@ -126,6 +126,7 @@ def _dash_to(x, y, vx, vy, heading, tx, ty, c, out):
 
 @njit(cache=True)
 def _within(x, y, px, py, distance):
+  """Whether (x, y) lies closer than `distance` to (px, py)."""
   return (x - px) ** 2 + (y - py) ** 2 < distance * distance
 
 
@@ -173,8 +174,9 @@ def intercept_close(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, 
        ball within 0.8 × 1.085 m the cycle after;
     5. else that turn (not within 25°), else that dash.
   Beyond 3 × 1.0 + (1 + 0.94) × 2.7 + 1.085 m (the player's and the ball's top speeds) it has
-  none: the framework's branches for that case need the ball within 0.8 × 1.085 m in one or
-  two cycles, or a dash to it, which that distance rules out.
+  none: the framework's branches for that case need the ball within 0.7 × 1.085 m of the
+  coasting player in one or two cycles, a collision or one dash to it, which that distance
+  rules out.
 
   Dashes are predicted with the exact power the task carries out (the framework's commands
   go out as whole numbers, ours do not).  The framework's geometry counts a line within
@@ -225,7 +227,8 @@ def intercept_close(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, 
     out[:3] = dash[:3]
     return True
 
-  # 3. Turn toward team 0° (from the coast point that is the heading itself), once or twice.
+  # 3. Turn toward team 0° (turnBodyToPoint aims from the coast point at 1 m beyond it along
+  # 0°: at 0° itself), judged after one turn and after a second one.
   turn_toward(heading, forward, speed, c, turn)
   x1, y1, vx1, vy1, h1 = advance(me_x, me_y, me_vx, me_vy, heading, turn, c)
   can_turn = False

@@ -54,8 +54,18 @@ def hold_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_v
   x, y, facing = hold_spot(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, opp_x, opp_y,
                            opp_heading, distance, c)
   nx, ny = ball_x + ball_vx, ball_y + ball_vy
-  if (nx - x) ** 2 + (ny - y) ** 2 <= c.hold_turn_distance ** 2:
-    turn_toward(heading, facing, math.sqrt(me_vx ** 2 + me_vy ** 2), c, out)
-    return
+  # The framework's test as written: the ball (now) within 0.3 m of the point thr m from the
+  # body (now) in the spot's body-relative angle read as a global one; then a turn toward
+  # team-frame 0° if the body, coasting, stays within 0.85 × kickable of the ball's next spot.
+  angle = math.atan2(y - (me_y + me_vy), x - (me_x + me_vx))
+  rel = wrap_angle(angle - heading)
+  thr = 0.7 if distance > 0.7 else 0.3
+  px, py = me_x + thr * math.cos(rel), me_y + thr * math.sin(rel)
+  if (ball_x - px) ** 2 + (ball_y - py) ** 2 < c.hold_turn_distance ** 2:
+    goal = 0.0 if distance > 0.7 else math.pi
+    cx, cy = me_x + me_vx, me_y + me_vy
+    if (cx - nx) ** 2 + (cy - ny) ** 2 < (0.85 * c.kickable_radius) ** 2:
+      turn_toward(heading, goal, math.sqrt(me_vx ** 2 + me_vy ** 2), c, out)
+      return
   kick_close_to_body(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c,
                      out)

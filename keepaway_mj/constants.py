@@ -82,6 +82,12 @@ class Constants(NamedTuple):
   hold_range_near: float
   hold_range_far: float
   mark_fraction: float
+  hold_ratio: float
+  taker_hold_ratio: float
+  hold_turn_reach: float
+  pitch_half_length: float
+  pitch_half_width: float
+  intercept_settle: float
   close_intercept_cycles: int
   close_margin_share: float
   close_dash_fraction: float

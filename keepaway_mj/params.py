@@ -125,7 +125,12 @@ class Framework:
 
   hold_distance: float = 0.875          # m from the predicted body position to the held ball (0.7 + radii)
   taker_hold_distance: float = 0.595    # holdBall(0.3): the taker keeps the ball closer
-  hold_turn_distance: float = 0.3       # ball this close to the spot: turn instead of kicking
+  hold_turn_distance: float = 0.3       # ball this close to the test point: turn instead of kicking
+  hold_ratio: float = 0.7               # holdBall(0.7)'s argument, the keepers' (its "already there" test)
+  taker_hold_ratio: float = 0.3         # holdBall(0.3), the takers'
+  hold_turn_reach: float = 0.85         # × kickable radius: the turn keeps the ball this near
+  pitch_half_length: float = 52.5       # m: the opponent goal's x in the team's frame
+  pitch_half_width: float = 34.0        # m: the pitch an interception search stays on
   freeze_speed: float = 0.1             # m/cycle: a ball one kick cannot place is stopped only if faster
   freeze_reach_fraction: float = 0.8    # × kickable radius: a stopped ball this near the next body position will do
   freeze_fallback_fraction: float = 0.7  # × kickable radius: else kick it to this far from there
@@ -153,6 +158,7 @@ class Framework:
   intercept_horizon: int = 30           # cycles an interception looks ahead
   intercept_line_factor: float = 0.9    # × kickable radius: a point this close to the body line needs no turn
   intercept_backward_range: float = 2.5  # m: dash backward to a point this close behind
+  intercept_settle: float = 0.5         # m: coasting this near the interception point, turn to 0°
   hold_range_near: float = 10.0         # the body-line tolerance doubles beyond this distance ...
   hold_range_far: float = 20.0          # ... and triples beyond this one
   mark_fraction: float = 0.3            # a marking taker stands this far from its keeper toward the ball

@@ -18,6 +18,7 @@ from keepaway_mj.experiments.runner import Recorder, Runner
 from keepaway_mj.skills import FACE_BALL, GOTOBALL, HOLD, taker
 from keepaway_mj.skills.getopen import congestion, get_open, get_open_command, pass_blocked
 from keepaway_mj.skills.gotoball import (KEEPERS_FORWARD, TAKERS_FORWARD, ball_after, go_to_ball,
+                                         intercept_ball,
                                          intercept, intercept_close, reach_radius)
 from keepaway_mj.skills.holdball import hold_ball
 from keepaway_mj.skills.kicking import freeze_ball, kick_to_spot
@@ -27,6 +28,11 @@ from keepaway_mj.skills.passball import pass_ball, pass_speed
 
 C = constants.make(20.0)[0]
 KICKABLE = params.KICKABLE_RADIUS
+
+
+def fresh_chase():
+  """A player's interception memory with no point remembered (`intercept_ball`)."""
+  return np.array([math.nan, math.nan, math.inf])
 FAR = [[-19.0, 19.0], [-14.0, 19.0], [14.0, 19.0], [19.0, 19.0]]   # bystanders, region 40
 
 
@@ -137,21 +143,54 @@ INTERCEPTIONS = [  # me, heading, ball, ball velocity, my velocity
 
 @pytest.mark.parametrize("me,heading,ball,ball_v,me_v", INTERCEPTIONS)
 def test_interception_time_is_what_the_players_own_commands_take(me, heading, ball, ball_v, me_v):
+  # "Who gets there first" (`intercept`): the time is the ball's, within the reach radius.
   t, x, y = intercept(me[0], me[1], me_v[0], me_v[1], heading, ball[0], ball[1], ball_v[0],
                       ball_v[1], C)
   assert t <= C["intercept_horizon"]
   np.testing.assert_allclose((x, y), ball_after(*ball, *ball_v, t, C), atol=1e-12)
+  # GoToBall's own choice (`intercept_ball`) is reached when it says, following its commands.
+  n, x, y = intercept_ball(me[0], me[1], me_v[0], me_v[1], heading, ball[0], ball[1], ball_v[0],
+                           ball_v[1], fresh_chase(), C)
+  assert n <= C["intercept_horizon"] and abs(n - t) <= 2, (n, t)
+  np.testing.assert_allclose((x, y), ball_after(*ball, *ball_v, n, C), atol=1e-12)
   env = field(ball, me, ball_v, me_v, heading)
-  out = np.zeros(4)
+  out, chase = np.zeros(4), fresh_chase()
   for cycles in range(2 * C["intercept_horizon"]):
     pos, vel, head = true_state(env)
-    if np.hypot(*(pos[0] - pos[1])) <= reach_radius(C):
+    if np.hypot(*(pos[0] - pos[1])) < KICKABLE:
       break
+    chase[2] += 1.0
     go_to_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], pos[0, 0], pos[0, 1],
-               vel[0, 0], vel[0, 1], KEEPERS_FORWARD, math.inf, C, out)
+               vel[0, 0], vel[0, 1], KEEPERS_FORWARD, math.inf, chase, C, out)
     assert out[0] in (DASH, TURN)
     send(env, 0, out)
-  assert abs(cycles - t) <= 1, (cycles, t)
+  assert abs(cycles - n) <= 1, (cycles, n)
+
+
+def test_interception_keeps_last_cycles_point():
+  # A pass rolling across at 1.6 m/cycle to a keeper 4 m off its line.  Next cycle, having
+  # carried out its command, the keeper keeps last cycle's point (a ball position within 1 m
+  # of it, reached with a margin, the ball still fast) as the framework does; after more
+  # than 2 cycles without a search that point is forgotten.
+  ball, me, ball_v = (-8.0, 0.0), (0.0, 4.0), (1.6, 0.0)
+  env = field(ball, me, ball_v, heading=-math.pi / 2)
+  chase, out = fresh_chase(), np.zeros(4)
+  pos, vel, head = true_state(env)
+  n = go_to_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], *pos[0], *vel[0],
+                 KEEPERS_FORWARD, math.inf, chase, C, out)
+  old = chase[:2].copy()
+  np.testing.assert_allclose(old, ball_after(*ball, *ball_v, n, C))
+  assert chase[2] == 0.0
+  send(env, 0, out)
+  pos, vel, head = true_state(env)
+  chase[2] = 1.0
+  n2, x2, y2 = intercept_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], *pos[0],
+                              *vel[0], chase, C)
+  assert math.hypot(x2 - old[0], y2 - old[1]) < 1.0
+  assert n2 == n - 1
+  chase[:2], chase[2] = (50.0, 50.0), 3.0      # a stale point: it must not count
+  intercept_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], *pos[0], *vel[0], chase, C)
+  assert chase[2] == 0.0 and chase[0] != 50.0
 
 
 def test_interception_past_the_horizon_says_so():
@@ -184,7 +223,8 @@ def test_intercept_close_dashes_to_a_ball_one_dash_away():
   assert has and out[0] == DASH and out[1] == pytest.approx(1.0)
   # GoToBall sends it: the interception is fewer than 3 cycles away.
   row = np.zeros(4)
-  t = go_to_ball(*me, 0.0, 0.0, 0.0, *ball, *ball_v, KEEPERS_FORWARD, math.inf, C, row)
+  t = go_to_ball(*me, 0.0, 0.0, 0.0, *ball, *ball_v, KEEPERS_FORWARD, math.inf, fresh_chase(), C,
+                 row)
   assert t < 3
   np.testing.assert_array_equal(row, out)
   env = field(ball, me, ball_v)
@@ -273,19 +313,34 @@ def test_a_player_facing_away_turns_before_it_dashes():
   assert env.physics.positions()[1, 0] > 3.0
 
 
-def test_a_running_player_needs_several_turns_to_turn_round():
-  # Stored speed 0.4 m/cycle: a turn is divided by 1 + 5·0.4, at most 60° a cycle.
+def test_a_running_player_brakes_before_turning_round():
+  # Stored speed 0.4 m/cycle, the target behind: a turn is divided by 1 + 5·0.4, at most 60°
+  # this cycle (then 97°, as the speed decays), so turning round would take 3 turns.  The
+  # framework's directTowards then brakes first, a dash to where it stands (power −0.4/0.6),
+  # and turns round from rest in one turn.
   env = field([-15.0, -15.0], [0.0, 0.0], me_v=(0.4, 0.0), heading=0.0)
-  out, commands, headings = np.zeros(4), [], []
+  out, commands, powers, headings = np.zeros(4), [], [], []
   for _ in range(8):
     pos, vel, head = true_state(env)
     move_to(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], -8.0, 0.0, False, C, out)
     commands.append(out[0])
+    powers.append(out[1])
     headings.append(head[0])
     send(env, 0, out)
-  turns = commands.index(DASH)
-  assert turns >= 2 and all(c == TURN for c in commands[:turns])
-  assert math.degrees(abs(headings[1] - headings[0])) == pytest.approx(60.0, abs=1e-6)
+  assert commands[0] == DASH and powers[0] == pytest.approx(-0.4 / 0.6)
+  assert commands[1] == TURN
+  assert abs(headings[2]) == pytest.approx(math.pi, abs=math.radians(7.0))
+  assert commands[2] == DASH and powers[2] > 0.0
+
+
+def test_a_slow_player_turns_round_in_one_or_two_turns():
+  # Stored speed 0.1: 180° takes 180·1.5 = 270° of moment, more than one turn allows, but two
+  # do it; the framework turns (aimed from two cycles' coasting), no brake.
+  env = field([-15.0, -15.0], [0.0, 0.0], me_v=(0.1, 0.0), heading=0.0)
+  out = np.zeros(4)
+  pos, vel, head = true_state(env)
+  move_to(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], -8.0, 0.0, False, C, out)
+  assert out[0] == TURN and abs(out[2]) == pytest.approx(1.0)
 
 
 @pytest.mark.parametrize("degrees,expected", [(6.0, DASH), (8.0, TURN), (-6.5, DASH), (-7.5, TURN)])
@@ -308,21 +363,27 @@ def test_an_interception_dashes_to_a_point_near_the_body_line():
 
 
 def test_holdball_keeps_the_ball_kickable_with_no_opponent_near():
-  env = field([0.5, 0.2], [0.0, 0.0], noise=True, seed=3)
+  # The ball behind the body, no opponent within 5 m: it goes to the spot 0.875 m straight
+  # ahead.  Then the framework's "already there" test (the ball within 0.3 m of the point
+  # 0.7 m from the body, here ahead) holds, and the player only turns, toward the opponent
+  # goal at (52.5, 0), which keeps the ball where it lies.
+  env = field([-0.5, 0.3], [0.0, 0.0], noise=True, seed=3)
   out, commands = np.zeros(4), []
   for _ in range(100):
     pos, vel, head = true_state(env)
     assert np.hypot(*(pos[0] - pos[1])) <= KICKABLE
     hold_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], pos[0, 0], pos[0, 1],
-              vel[0, 0], vel[0, 1], pos[5, 0], pos[5, 1], C["hold_distance"], C, out)
+              vel[0, 0], vel[0, 1], pos[5, 0], pos[5, 1], C["hold_distance"], C["hold_ratio"],
+              C["pitch_half_length"], C, out)
     commands.append(out[0])
     send(env, 0, out)
   pos = env.physics.positions()
-  # No opponent within 5 m: the ball rests 0.875 m straight ahead, and the player only turns.
   h = env.physics.headings()[0]
-  spot = pos[1] + C["hold_distance"] * np.array([math.cos(h), math.sin(h)])
-  assert np.hypot(*(pos[0] - spot)) <= C["hold_turn_distance"]
-  assert commands.count(KICK) <= 5 and set(commands) <= {KICK, TURN}
+  point = pos[1] + C["hold_ratio"] * np.array([math.cos(h), math.sin(h)])
+  assert np.hypot(*(pos[0] - point)) <= C["hold_turn_distance"]
+  assert commands[0] == KICK and commands.count(KICK) <= 5 and set(commands) <= {KICK, TURN}
+  goal = math.atan2(-pos[1, 1], C["pitch_half_length"] - pos[1, 0])
+  assert abs(h - goal) < math.radians(2.0)
 
 
 def test_holdball_moves_a_resting_ball_that_one_kick_cannot_place():
@@ -335,7 +396,7 @@ def test_holdball_moves_a_resting_ball_that_one_kick_cannot_place():
     pos, vel, head = true_state(env)
     assert np.hypot(*(pos[0] - pos[1])) <= KICKABLE
     hold_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], pos[0, 0], pos[0, 1],
-              vel[0, 0], vel[0, 1], pos[5, 0], pos[5, 1], C["hold_distance"], C, out)
+              vel[0, 0], vel[0, 1], pos[5, 0], pos[5, 1], C["hold_distance"], C["hold_ratio"], C["pitch_half_length"], C, out)
     if t == 0:
       assert out[0] == KICK and out[1] == 1.0
     send(env, 0, out)
@@ -361,7 +422,7 @@ def test_holdball_puts_the_ball_on_the_far_side_of_the_opponent_in_one_kick():
   others = [[3.0, 0.0], [-14.0, 19.0], [14.0, 19.0], [19.0, 19.0]]   # keeper 1 plays the opponent
   env = field([0.6, 0.3], [0.0, 0.0], others=others)
   out = np.zeros(4)
-  hold_ball(0.0, 0.0, 0.0, 0.0, 0.0, 0.6, 0.3, 0.0, 0.0, 3.0, 0.0, C["hold_distance"], C, out)
+  hold_ball(0.0, 0.0, 0.0, 0.0, 0.0, 0.6, 0.3, 0.0, 0.0, 3.0, 0.0, C["hold_distance"], C["hold_ratio"], C["pitch_half_length"], C, out)
   assert out[0] == KICK
   send(env, 0, out)
   np.testing.assert_allclose(env.physics.positions()[0], [-C["hold_distance"], 0.0], atol=1e-9)
@@ -371,13 +432,16 @@ def test_holdball_puts_the_ball_on_the_far_side_of_the_opponent_in_one_kick():
   for _ in range(2):
     pos, vel, head = true_state(env)
     hold_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], pos[0, 0], pos[0, 1],
-              vel[0, 0], vel[0, 1], 3.0, 0.0, C["hold_distance"], C, out)
+              vel[0, 0], vel[0, 1], 3.0, 0.0, C["hold_distance"], C["hold_ratio"], C["pitch_half_length"], C, out)
     commands.append(out[0])
     send(env, 0, out)
     np.testing.assert_allclose(env.physics.positions()[0], [-C["hold_distance"], 0.0],
                                atol=1e-9)
+  # The framework's test: the ball rests within 0.3 m of the point 0.7 m from the body in
+  # the spot's body-relative angle (180°), so the player turns, toward the opponent goal
+  # (52.5, 0), which it already faces: a turn of 0°.
   assert commands == [KICK, TURN]
-  assert abs(env.physics.headings()[0]) == pytest.approx(math.pi, abs=1e-9)
+  assert env.physics.headings()[0] == pytest.approx(0.0, abs=1e-9)
 
 
 @pytest.mark.parametrize("opp_heading,side", [(math.pi / 2, 1), (-math.pi / 2, -1),
@@ -392,7 +456,7 @@ def test_holdball_turns_the_spot_45_degrees_to_the_side_the_opponent_does_not_fa
   others = [[3.0, 0.0], [-14.0, 19.0], [14.0, 19.0], [19.0, 19.0]]   # keeper 1 plays the opponent
   env = field([0.6, 0.3], [0.0, 0.0], others=others)
   out = np.zeros(4)
-  hold_ball(0.0, 0.0, 0.0, 0.0, 0.0, 0.6, 0.3, 0.0, 0.0, 3.0, 0.0, C["hold_distance"], C, out,
+  hold_ball(0.0, 0.0, 0.0, 0.0, 0.0, 0.6, 0.3, 0.0, 0.0, 3.0, 0.0, C["hold_distance"], C["hold_ratio"], C["pitch_half_length"], C, out,
             opp_heading)
   assert out[0] == KICK
   send(env, 0, out)
@@ -420,15 +484,16 @@ def takers_rows(env, strategy="framework-2005", direct=False):
   facing = np.concatenate([[0.0], head])      # every body direction, as exact vision sees it
   conf = np.ones(len(pos))                    # everything seen this cycle
   rows, skills = np.zeros((2, 4)), []
+  chases = np.array([fresh_chase(), fresh_chase()])
   for j in range(2):
     me = 4 + j
     if direct:
       speed = math.hypot(*vel[me])
       skills.append(taker.TAKERS[strategy](me, pos, vel, facing, conf, head[me - 1],
-                                           necks[me - 1], 3, speed, C, rows[j]))
+                                           necks[me - 1], 3, speed, chases[j], C, rows[j]))
     else:
       skills.append(taker.play(taker.number(strategy), me, pos, vel, facing, conf, head[me - 1],
-                               necks[me - 1], 3, C, rows[j]))
+                               necks[me - 1], 3, chases[j], C, rows[j]))
   return rows, skills
 
 
@@ -584,6 +649,7 @@ def test_getopen_runs_to_its_point_then_faces_the_ball():
     send(env, 1, out)
   p, h = env.physics.positions(), env.physics.headings()
   assert np.hypot(*(p[2] - point)) <= C["getopen_face_range"]
-  assert DASH in commands and commands[-1] == NONE
+  # There it turns to the ball every cycle (turnBodyToPoint), however small the angle.
+  assert DASH in commands and commands[-3:] == [TURN] * 3
   face = math.atan2(p[0, 1] - p[2, 1], p[0, 0] - p[2, 0])
-  assert abs(math.remainder(h[1] - face, 2 * math.pi)) <= C["move_angle"] + 1e-9
+  assert abs(math.remainder(h[1] - face, 2 * math.pi)) <= 1e-6

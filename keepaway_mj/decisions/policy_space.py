@@ -23,7 +23,7 @@ from keepaway_mj.decisions.state_variables import state_variables
 from keepaway_mj.skills import DECIDE, FIND_BALL, GETOPEN, GOTOBALL, HOLD, PASS
 from keepaway_mj.skills import worldmodel
 from keepaway_mj.skills.getopen import get_open_command
-from keepaway_mj.skills.gotoball import (KEEPERS_FORWARD, intercept, intercept_command,
+from keepaway_mj.skills.gotoball import (KEEPERS_FORWARD, go_to_ball, intercept,
                                          nearest_known_distance)
 from keepaway_mj.skills.holdball import hold_ball
 from keepaway_mj.skills.look import align_neck, neck_toward, scan_neck, search_ball
@@ -34,12 +34,14 @@ from keepaway_mj.skills.taker import nearest
 
 
 @njit(cache=True)
-def forward_command(me, pos, vel, conf, heading, neck, keepers, passing_to, c, out):
+def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, passing_to, chase, c,
+                    out):
   """Figure 2 for one forward, keeper object `me`: fills `out`; returns its skill.
 
   `passing_to` holds the target object of a pass under way, or −1; it is cleared
-  once the ball is out of the passer's reach.  Teammates' headings are not in the
-  beliefs; their interceptions are judged as if they faced the ball.
+  once the ball is out of the passer's reach.  A teammate's interception is judged from
+  its body direction as last seen (`facing`), or as if it faced the ball if never seen.
+  `chase` is this forward's interception memory (`gotoball.intercept_ball`).
   """
   i = me - 1
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
@@ -80,18 +82,20 @@ def forward_command(me, pos, vel, conf, heading, neck, keepers, passing_to, c, o
     if j == me:
       continue
     # Only whether a teammate beats me matters, so its search stops at my time.
-    facing = math.atan2(by - pos[j, 1], bx - pos[j, 0])
-    t, x, y = intercept(pos[j, 0], pos[j, 1], vel[j, 0], vel[j, 1], facing, bx, by, bvx, bvy, c,
+    body = facing[j]
+    if math.isnan(body):
+      body = math.atan2(by - pos[j, 1], bx - pos[j, 0])
+    t, x, y = intercept(pos[j, 0], pos[j, 1], vel[j, 0], vel[j, 1], body, bx, by, bvx, bvy, c,
                         my_t)
     if (t < my_t or (t == my_t and j < me)) and t < lead_t:
       lead_t, lead_x, lead_y = t, x, y
   if lead_t < math.inf:
     # A teammate gets there sooner: get open for a pass from where it will take the ball.
     return _get_open(me, pos, vel, heading, neck, speed, lead_x, lead_y, keepers, c, out)
-  # GoToBall (`go_to_ball`) toward the interception already found above, not searched again.
+  # GoToBall, toward the framework's own choice of interception point.
   opp_distance = nearest_known_distance(pos, conf, mx, my, keepers + 1, pos.shape[0], c)
-  intercept_command(my_t, my_x, my_y, mx, my, mvx, mvy, heading, bx, by, bvx, bvy,
-                    KEEPERS_FORWARD, opp_distance, c, out)
+  go_to_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, KEEPERS_FORWARD, opp_distance, chase, c,
+             out)
   neck_toward(heading, neck, speed, ball_angle, c, out)
   return GOTOBALL
 
@@ -115,7 +119,7 @@ def _opponent_within(pos, x, y, first, distance):
 @njit(cache=True)
 def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepers,
                takers_strategy, passing_to, bundle, belief_pos, belief_vel, belief_heading,
-               confidence, kicked, modes, rows, states, teammates,
+               confidence, kicked, modes, rows, states, teammates, chase,
                command, power, direction, neck_out):
   """Every player's beliefs, command and skill for one cycle, each from its own observation.
 
@@ -125,6 +129,8 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepe
   decide.  One kernel for the whole team, since each numba call costs about a microsecond.
   """
   c = bundle[0]
+  for i in range(chase.shape[0]):
+    chase[i, 2] += 1.0          # cycles since each player's last interception search
   worldmodel.update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, c, belief_pos,
                     belief_vel, belief_heading, confidence)
   deciding = 0
@@ -133,14 +139,14 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepe
     pos, vel = belief_pos[i], belief_vel[i]
     rows[i, :] = 0.0
     if i < keepers:
-      modes[i] = forward_command(me, pos, vel, confidence[i], heading[i], neck[i], keepers,
-                                passing_to, c, rows[i])
+      modes[i] = forward_command(me, pos, vel, belief_heading[i], confidence[i], heading[i],
+                                 neck[i], keepers, passing_to, chase[i], c, rows[i])
       if modes[i] == DECIDE:
         states[i], teammates[i] = state_variables(pos, me, keepers)
         deciding += 1
     else:
       modes[i] = taker.play(takers_strategy, me, pos, vel, belief_heading[i], confidence[i],
-                            heading[i], neck[i], keepers, c, rows[i])
+                            heading[i], neck[i], keepers, chase[i], c, rows[i])
     send_row(i, rows, belief_pos, heading, c, kicked, command, power, direction, neck_out)
   return deciding
 
@@ -153,7 +159,8 @@ def _plan(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepers, t
   return team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepers,
                     takers_strategy, m.passing_to, bundle, w.position, w.velocity, w.heading,
                     w.confidence, w.kicked, m.modes,
-                    m.rows, m.states, m.teammates, m.command, m.power, m.direction, m.neck)
+                    m.rows, m.states, m.teammates, m.chase, m.command, m.power, m.direction,
+                    m.neck)
 
 
 @njit(cache=True)
@@ -182,7 +189,7 @@ def possession_command(i, action, teammates, belief_pos, belief_vel, belief_head
     # The framework's holdBall shields from the opponent nearest the ball.
     opp = nearest(pos, bx, by, keepers + 1, pos.shape[0], -1)
     hold_ball(mx, my, mvx, mvy, heading[i], bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1],
-              c.hold_distance, c, out, belief_heading[i, opp])
+              c.hold_distance, c.hold_ratio, c.pitch_half_length, c, out, belief_heading[i, opp])
     skill = HOLD
   else:
     to = teammates[i, action - 1]
@@ -197,11 +204,25 @@ def possession_command(i, action, teammates, belief_pos, belief_vel, belief_head
 
 
 @njit(cache=True)
+def as_sent(value, scale):
+  """A command value as the framework's players send it: ×`scale` (100 for a power, 180 for
+  an angle in degrees) written as a C int (`%d`), so truncated toward zero."""
+  # The tiny nudge keeps a value that is a whole number in degrees from falling to the next
+  # one below by rounding in our radians-to-units arithmetic.
+  nudge = 1e-9 if value >= 0.0 else -1e-9
+  return float(int(value * scale + nudge)) / scale
+
+
+@njit(cache=True)
 def send_row(i, rows, belief_pos, heading, c, kicked, command, power, direction, neck):
-  """Copies player i's command row into the action arrays and remembers its own kick."""
+  """Copies player i's command row into the action arrays, as the framework sends it
+  (`as_sent`), and remembers its own kick as it believes it: unrounded, as the framework's
+  world model predicts from the command before it is written out."""
   worldmodel.own_kick(i + 1, belief_pos[i], heading[i], rows[i], c, kicked[i])
   command[i] = int(rows[i, 0])
-  power[i], direction[i], neck[i] = rows[i, 1], rows[i, 2], rows[i, 3]
+  power[i] = as_sent(rows[i, 1], 100.0)
+  direction[i] = as_sent(rows[i, 2], 180.0)
+  neck[i] = as_sent(rows[i, 3], 180.0)
 
 
 @functools.cache
@@ -214,6 +235,7 @@ def _memory_dtype(keepers: int, takers: int) -> np.dtype:
       ("passing_to", np.int64, (keepers,)),
       ("states", np.float64, (keepers, state_variables_count(keepers, takers))),
       ("teammates", np.int64, (keepers, keepers - 1)),
+      ("chase", np.float64, (players, 3)),
       ("command", np.int64, (players,)), ("power", np.float64, (players,)),
       ("direction", np.float64, (players,)), ("neck", np.float64, (players,))])
 
@@ -252,13 +274,20 @@ class Team:
     self.modes, self.rows, self.passing_to = m["modes"], m["rows"], m["passing_to"]
     self.states, self.teammates = m["states"], m["teammates"]
     self.passing_to[:] = -1
+    self.chase = m["chase"]
+    self._forget_chases()
     self.action = {"command": m["command"], "power": m["power"], "direction": m["direction"],
                    "neck": m["neck"]}
 
   def reset(self) -> None:
     """Forgets any pass under way and every belief, for a new episode."""
     self.passing_to[:] = -1
+    self._forget_chases()
     self.world.reset()
+
+  def _forget_chases(self) -> None:
+    self.chase[:, :2] = np.nan
+    self.chase[:, 2] = np.inf
 
   def plan(self, observation) -> list[int]:
     """Every player's command for this cycle; returns the forwards at a decision step.

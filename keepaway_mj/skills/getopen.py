@@ -66,8 +66,6 @@ def get_open_command(me, pos, vel, heading, origin_x, origin_y, takers_from, c, 
   if (x - mx) ** 2 + (y - my) ** 2 > c.getopen_face_range ** 2:
     move_to(mx, my, mvx, mvy, heading, x, y, False, c, out)
     return
+  # turnBodyToPoint(ball), every cycle: the framework turns however small the angle.
   face = math.atan2(pos[0, 1] - my - mvy, pos[0, 0] - mx - mvx)
-  if abs(wrap_angle(face - heading)) > c.move_angle:
-    turn_toward(heading, face, math.sqrt(mvx * mvx + mvy * mvy), c, out)
-  else:
-    out[0], out[1], out[2] = NONE, 0.0, 0.0
+  turn_toward(heading, face, math.sqrt(mvx * mvx + mvy * mvy), c, out)

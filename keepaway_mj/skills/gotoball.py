@@ -18,7 +18,7 @@ import numpy as np
 from numba import njit
 
 from keepaway_mj.server import wrap_angle
-from keepaway_mj.skills.movement import TURN, advance, dash_along, move_to, turn_toward
+from keepaway_mj.skills.movement import DASH, TURN, advance, dash_along, move_to, turn_toward
 
 # Team-frame 0° in the server's frame.  The framework's left team (the keepers) plays in the
 # server's coordinates, the right team (the takers) in them turned 180°; interceptClose wants
@@ -266,26 +266,170 @@ def intercept_close(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, 
 
 
 @njit(cache=True)
+def coast(x, y, vx, vy, n, c):
+  """Where a player coasting (no dash) will be after `n` cycles."""
+  travelled = (1.0 - c.player_decay ** n) / (1.0 - c.player_decay)
+  return x + vx * travelled, y + vy * travelled
+
+
+@njit(cache=True)
+def paced_dash(heading, vx, vy, dx, dy, n, c, out):
+  """getPowerForDash(d, n): the dash whose speed, decaying, covers the along-body part of
+  (dx, dy) in `n` cycles (at most the top speed), less the speed the player already has."""
+  ux, uy = math.cos(heading), math.sin(heading)
+  n = max(n, 1)
+  first = (dx * ux + dy * uy) * (1.0 - c.player_decay) / (1.0 - c.player_decay ** n)
+  first = min(first, c.player_speed_max) - (vx * ux + vy * uy)
+  out[0], out[2] = DASH, 0.0
+  out[1] = max(-1.0, min(1.0, first / c.dash_accel_full))
+
+
+@njit(cache=True)
+def move_command(x, y, vx, vy, heading, tx, ty, n, c, out):
+  """predictCommandToMoveToPos(P, n, 2.5): fills `out` with the turn or the paced dash that
+  takes the player to (tx, ty) in `n` cycles.
+
+  It turns while P lies farther off the body line (drawn through where the player coasts
+  to in min(n, 4) cycles) than 0.9 × the kickable radius (2× beyond 10 m, 3× beyond 20 m),
+  or lies behind and farther than 2.5 m; with two or more such turns, a close point (n < 4,
+  within 2.5 m) may instead be approached backward after one turn.  Else it dashes.  The
+  framework's 7° test in that loop never acts (see `framework-skills`: C precedence).
+  """
+  qx, qy = coast(x, y, vx, vy, min(n, 4), c)
+  now = math.sqrt((tx - x) ** 2 + (ty - y) ** 2)
+  ratio = c.intercept_line_factor
+  if now > c.hold_range_far:
+    ratio *= 3.0
+  elif now > c.hold_range_near:
+    ratio *= 2.0
+  limit = ratio * c.kickable_radius
+  gap = math.sqrt((tx - qx) ** 2 + (ty - qy) ** 2)
+  aim = math.atan2(ty - qy, tx - qx)
+  speed = math.sqrt(vx * vx + vy * vy)
+  h, v, turns, first = heading, speed, 0, 0.0
+  while turns < 5 and (gap * abs(math.sin(aim - h)) > limit or (
+      gap > c.intercept_backward_range and abs(wrap_angle(aim - h)) > 0.5 * math.pi)):
+    moment = max(-1.0, min(1.0, wrap_angle(aim - h) * (1.0 + c.turn_inertia * v) / c.turn_full))
+    if turns == 0:
+      first = moment
+    h = wrap_angle(h + moment * c.turn_full / (1.0 + c.turn_inertia * v))
+    v *= c.player_decay
+    turns += 1
+  if turns > 1 and n < 4 and gap < c.intercept_backward_range:
+    moment = max(-1.0, min(1.0, wrap_angle(aim + math.pi - heading) * (1.0 + c.turn_inertia * speed)
+                           / c.turn_full))
+    back = wrap_angle(heading + moment * c.turn_full / (1.0 + c.turn_inertia * speed))
+    if gap * abs(math.sin(aim - back)) < c.intercept_line_factor * c.kickable_radius:
+      out[0], out[1], out[2] = TURN, 0.0, moment
+      return
+  if turns > 0:
+    out[0], out[1], out[2] = TURN, 0.0, first
+    return
+  paced_dash(heading, vx, vy, tx - x, ty - y, n, c, out)
+
+
+@njit(cache=True)
 def intercept_command(t, x, y, me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx,
                       ball_vy, forward, opp_distance, c, out):
   """Fills `out` with the command toward interception (t, x, y): interceptClose's when it is
-  fewer than 3 cycles away and it has one (`intercept_close`'s arguments), else moveToPos's."""
+  fewer than 3 cycles away and it has one (`intercept_close`'s arguments); else, already
+  coasting to within 0.5 m of the point, a turn toward the team's 0°; else
+  predictCommandToMoveToPos's, paced to arrive at cycle t."""
   if t < c.close_intercept_cycles and intercept_close(
       me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, forward,
       opp_distance, c, out):
     return
-  move_to(me_x, me_y, me_vx, me_vy, heading, x, y, True, c, out)
+  qx, qy = coast(me_x, me_y, me_vx, me_vy, min(t, 4), c)
+  if (qx - x) ** 2 + (qy - y) ** 2 < c.intercept_settle ** 2:
+    # turnBodyToPoint(pos + pol(1, 0°)), aimed from where the body will be next cycle.
+    turn_toward(heading, math.atan2(math.sin(forward) - me_vy, math.cos(forward) - me_vx),
+                math.sqrt(me_vx * me_vx + me_vy * me_vy), c, out)
+    return
+  move_command(me_x, me_y, me_vx, me_vy, heading, x, y, t, c, out)
+
+
+@njit(cache=True)
+def intercept_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, chase,
+                   c):
+  """(n, x, y): the framework's `predictCommandToInterceptBall` choice of where to meet the ball.
+
+  For each coming cycle n the player's own `move_command`s toward the ball's position
+  B_n are simulated; the first n that brings B_n within kicking range is the first
+  interception.  To keep its aim steady the framework then prefers the n whose B_n lies
+  within 1 m of last cycle's point, if the ball is reached there with a margin (0.7 ×
+  kickable) and still moves faster than 0.6 m/cycle, unless the safest later point it
+  also tracks comes more than 2 cycles after it.  `chase` is the player's memory: last
+  point (x, y) and the cycles since the last call; the point is forgotten after 2 cycles
+  without one.  Only the cycles that can change the answer are simulated.
+  """
+  unknown = -1000
+  if chase[2] > 2.0:
+    chase[0], chase[1] = math.nan, math.nan
+  chase[2] = 0.0
+  old_x, old_y = chase[0], chase[1]
+  has_old = not math.isnan(old_x)
+  reach = c.kickable_radius
+  scratch = np.zeros(4)
+  first = i_min = 100
+  i_old = unknown
+  d_old, d_best = 100.0, 10.0
+  prev_x, prev_y = ball_x, ball_y
+  fade = 1.0
+  n = 0
+  while n <= c.intercept_horizon and n <= first + 20 and abs(prev_x) <= c.pitch_half_length and (
+      abs(prev_y) <= c.pitch_half_width):
+    travelled = (1.0 - fade) / (1.0 - c.ball_decay)
+    bx, by = ball_x + ball_vx * travelled, ball_y + ball_vy * travelled
+    if n == 0:
+      bvx, bvy = ball_vx, ball_vy
+    else:
+      bvx, bvy = bx - prev_x, by - prev_y
+    prev_x, prev_y = bx, by
+    fade *= c.ball_decay
+    px, py = coast(me_x, me_y, me_vx, me_vy, min(n, 4), c)
+    if math.sqrt((px - bx) ** 2 + (py - by) ** 2) / c.player_speed_max > n + reach:
+      n += 1
+      continue
+    # Past the first interception only the old point's window and the safer points matter.
+    near_old = has_old and math.sqrt((bx - old_x) ** 2 + (by - old_y) ** 2) < min(1.0, d_old) and (
+        bvx * bvx + bvy * bvy > 0.36)
+    safer = d_best > 0.5 * reach and (n <= i_min + 3 or n <= i_old + 3)
+    if first < 100 and not near_old and not safer:
+      n += 1
+      continue
+    x, y, vx, vy, h = me_x, me_y, me_vx, me_vy, heading
+    for i in range(n):
+      move_command(x, y, vx, vy, h, bx, by, n - i, c, scratch)
+      x, y, vx, vy, h = advance(x, y, vx, vy, h, scratch, c)
+    d = math.sqrt((x - bx) ** 2 + (y - by) ** 2)
+    if d < reach:
+      if i_min == 100:
+        first = i_min = n
+      if near_old and d < 0.7 * reach:
+        i_old, d_best = n, d
+        d_old = math.sqrt((bx - old_x) ** 2 + (by - old_y) ** 2)
+      elif d < d_best and safer:
+        i_min, d_best = n, d
+        if i_old == n - 1:
+          i_old = n
+    n += 1
+  chosen = i_old if (i_old != unknown and not i_min > i_old + 2) else first
+  x, y = ball_after(ball_x, ball_y, ball_vx, ball_vy, chosen, c)
+  chase[0], chase[1] = x, y
+  return chosen, x, y
 
 
 @njit(cache=True)
 def go_to_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, forward,
-               opp_distance, c, out):
+               opp_distance, chase, c, out):
   """Fills `out` with the command toward the interception point; returns the cycles it needs.
 
-  `forward` is the team's 0° heading (`KEEPERS_FORWARD` or `TAKERS_FORWARD`) and
-  `opp_distance` the distance to the nearest known opponent, both for `intercept_close`.
+  `forward` is the team's 0° heading (`KEEPERS_FORWARD` or `TAKERS_FORWARD`),
+  `opp_distance` the distance to the nearest known opponent, both for `intercept_close`,
+  and `chase` the player's interception memory (`intercept_ball`).
   """
-  t, x, y = intercept(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c)
+  t, x, y = intercept_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy,
+                           chase, c)
   intercept_command(t, x, y, me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy,
                     forward, opp_distance, c, out)
   return t

@@ -50,25 +50,49 @@ def body_line_tolerance(distance, c):
 
 @njit(cache=True)
 def move_to(x, y, vx, vy, heading, tx, ty, intercepting, c, out):
-  """moveToPos: one command toward (tx, ty); fills `out`.
+  """One command toward (tx, ty); fills `out`.
 
-  The target is judged from where the player will coast to.  It dashes if the
-  target is within 7° of the body line (intercepting: or within the body-line
-  tolerance of it), dashing backward to a point close behind when intercepting;
-  otherwise it turns toward the target.
+  Intercepting (GoToBall): the target is judged from where the player will be next
+  cycle; it dashes if the target is within 7° of the body line or within the body-line
+  tolerance of it, backward to a point close behind, else it turns toward the target.
+
+  Otherwise the framework's moveToPos(P, 7°): the target is judged from where the player
+  would coast to a stop.  Within 7° it dashes; else `directTowards` counts the turns it
+  would take, and with one or two it turns toward the target as seen from two cycles'
+  coasting, while with three or more it first brakes (a dash to where it stands).
   """
-  px, py = x + vx, y + vy
-  dx, dy = tx - px, ty - py
-  distance = math.sqrt(dx * dx + dy * dy)
-  delta = wrap_angle(math.atan2(dy, dx) - heading)
-  off_line = distance * abs(math.sin(delta))
-  ahead = (tx - x) * math.cos(heading) + (ty - y) * math.sin(heading)
-  if abs(delta) <= c.move_angle or (intercepting and off_line <= body_line_tolerance(distance, c)):
-    if abs(delta) <= 0.5 * math.pi or intercepting and distance <= c.intercept_backward_range:
-      dash_along(heading, vx, vy, ahead, c, out)
-      return
   speed = math.sqrt(vx * vx + vy * vy)
-  turn_toward(heading, math.atan2(dy, dx), speed, c, out)
+  ahead = (tx - x) * math.cos(heading) + (ty - y) * math.sin(heading)
+  if intercepting:
+    px, py = x + vx, y + vy
+    dx, dy = tx - px, ty - py
+    distance = math.sqrt(dx * dx + dy * dy)
+    delta = wrap_angle(math.atan2(dy, dx) - heading)
+    off_line = distance * abs(math.sin(delta))
+    if abs(delta) <= c.move_angle or off_line <= body_line_tolerance(distance, c):
+      if abs(delta) <= 0.5 * math.pi or distance <= c.intercept_backward_range:
+        dash_along(heading, vx, vy, ahead, c, out)
+        return
+    turn_toward(heading, math.atan2(dy, dx), speed, c, out)
+    return
+  final = 1.0 / (1.0 - c.player_decay)
+  aim = math.atan2(ty - (y + vy * final), tx - (x + vx * final))
+  delta = wrap_angle(aim - heading)
+  if abs(delta) < c.move_angle:
+    dash_along(heading, vx, vy, ahead, c, out)
+    return
+  turns, h, v = 0, heading, speed
+  while abs(delta) > c.move_angle and turns < 5:
+    turns += 1
+    h = wrap_angle(h + turn_effect(max(-1.0, min(1.0, delta * (1.0 + c.turn_inertia * v)
+                                                  / c.turn_full)), v, c))
+    v *= c.player_decay
+    delta = wrap_angle(aim - h)
+  if turns >= 3:
+    dash_along(heading, vx, vy, 0.0, c, out)
+    return
+  two = 1.0 + c.player_decay
+  turn_toward(heading, math.atan2(ty - (y + vy * two), tx - (x + vx * two)), speed, c, out)
 
 
 @njit(cache=True)

@@ -56,7 +56,7 @@ def rank_to_ball(pos, me, first, last):
 
 
 @njit(cache=True)
-def _hold_or_go(me, pos, vel, facing, conf, heading, keepers, c, out):
+def _hold_or_go(me, pos, vel, facing, conf, heading, keepers, chase, c, out):
   """Holds a kickable ball away from the keeper nearest it (holdBall(0.3)), or goes to the
   ball; the skill."""
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
@@ -64,33 +64,34 @@ def _hold_or_go(me, pos, vel, facing, conf, heading, keepers, c, out):
   if (bx - mx) ** 2 + (by - my) ** 2 <= c.kickable_radius ** 2:
     opp = nearest(pos, bx, by, 1, keepers + 1, -1)
     hold_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1],
-              c.taker_hold_distance, c, out, facing[opp])
+              c.taker_hold_distance, c.taker_hold_ratio, -c.pitch_half_length, c, out, facing[opp])
     return HOLD
-  _go(me, pos, vel, conf, heading, keepers, c, out)
+  _go(me, pos, vel, conf, heading, keepers, chase, c, out)
   return GOTOBALL
 
 
 @njit(cache=True)
-def _go(me, pos, vel, conf, heading, keepers, c, out):
+def _go(me, pos, vel, conf, heading, keepers, chase, c, out):
   """GoToBall for taker object `me`, whose opponents are the keepers (objects 1..keepers)."""
   mx, my = pos[me, 0], pos[me, 1]
   go_to_ball(mx, my, vel[me, 0], vel[me, 1], heading, pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1],
-             TAKERS_FORWARD, nearest_known_distance(pos, conf, mx, my, 1, keepers + 1, c), c, out)
+             TAKERS_FORWARD, nearest_known_distance(pos, conf, mx, my, 1, keepers + 1, c), chase, c,
+             out)
 
 
 @TAKERS.add("paper-2001", label="every taker goes to the ball (2001 paper)")
 @njit(cache=True)
-def paper_2001(me, pos, vel, facing, conf, heading, neck, keepers, speed, c, out):
+def paper_2001(me, pos, vel, facing, conf, heading, neck, keepers, speed, chase, c, out):
   """Fills `out` with taker object `me`'s command from its beliefs; returns its skill."""
   mx, my = pos[me, 0], pos[me, 1]
-  skill = _hold_or_go(me, pos, vel, facing, conf, heading, keepers, c, out)
+  skill = _hold_or_go(me, pos, vel, facing, conf, heading, keepers, chase, c, out)
   neck_toward(heading, neck, speed, math.atan2(pos[0, 1] - my, pos[0, 0] - mx), c, out)
   return skill
 
 
 @TAKERS.add("framework-2005", label="nearest holds, second faces the ball, others mark (2005)")
 @njit(cache=True)
-def framework_2005(me, pos, vel, facing, conf, heading, neck, keepers, speed, c, out):
+def framework_2005(me, pos, vel, facing, conf, heading, neck, keepers, speed, chase, c, out):
   """Fills `out` with taker object `me`'s command from its beliefs; returns its skill."""
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
   bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
@@ -98,7 +99,7 @@ def framework_2005(me, pos, vel, facing, conf, heading, neck, keepers, speed, c,
   rank = rank_to_ball(pos, me, takers_from, pos.shape[0])
   ball_angle = math.atan2(by - my, bx - mx)
   if rank == 0:
-    skill = _hold_or_go(me, pos, vel, facing, conf, heading, keepers, c, out)
+    skill = _hold_or_go(me, pos, vel, facing, conf, heading, keepers, chase, c, out)
   elif rank == 1:
     # The framework's test: the player nearest the ball, of either side (me included), is
     # another taker, within kicking range; with a keeper nearer it goes for the ball too.
@@ -108,7 +109,7 @@ def framework_2005(me, pos, vel, facing, conf, heading, neck, keepers, speed, c,
       turn_toward(heading, ball_angle, speed, c, out)
       skill = FACE_BALL
     else:
-      _go(me, pos, vel, conf, heading, keepers, c, out)
+      _go(me, pos, vel, conf, heading, keepers, chase, c, out)
       skill = GOTOBALL
   else:
     holder = nearest(pos, bx, by, 1, takers_from, -1)
@@ -128,10 +129,11 @@ def number(name: str) -> int:
 
 
 @njit(cache=True)
-def play(strategy, me, pos, vel, facing, conf, heading, neck, keepers, c, out):
+def play(strategy, me, pos, vel, facing, conf, heading, neck, keepers, chase, c, out):
   """Taker `me`'s command by strategy number `strategy`, which plays only while the
   taker believes it knows where the ball is; else it searches for the ball.  `conf` holds
-  the taker's confidence in every object.
+  the taker's confidence in every object, `chase` its interception memory
+  (`gotoball.intercept_ball`).
 
   A branch per strategy, not a function argument: numba would spend about 4 µs a
   call resolving one, and caches no closure over one across processes.
@@ -143,5 +145,5 @@ def play(strategy, me, pos, vel, facing, conf, heading, neck, keepers, c, out):
     align_neck(neck, c, out)
     return FIND_BALL
   if strategy == 0:
-    return paper_2001(me, pos, vel, facing, conf, heading, neck, keepers, speed, c, out)
-  return framework_2005(me, pos, vel, facing, conf, heading, neck, keepers, speed, c, out)
+    return paper_2001(me, pos, vel, facing, conf, heading, neck, keepers, speed, chase, c, out)
+  return framework_2005(me, pos, vel, facing, conf, heading, neck, keepers, speed, chase, c, out)

@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import DASH, KICK, NONE, TURN, command, idle, place
+from conftest import DASH, KICK, TURN, command, idle, place
 from keepaway_mj import constants, params, tasks
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policy_space import Team
@@ -18,8 +18,7 @@ from keepaway_mj.experiments.runner import Recorder, Runner
 from keepaway_mj.skills import FACE_BALL, GOTOBALL, HOLD, taker
 from keepaway_mj.skills.getopen import congestion, get_open, get_open_command, pass_blocked
 from keepaway_mj.skills.gotoball import (KEEPERS_FORWARD, TAKERS_FORWARD, ball_after, go_to_ball,
-                                         intercept_ball,
-                                         intercept, intercept_close, reach_radius)
+                                         intercept, intercept_ball, intercept_close)
 from keepaway_mj.skills.holdball import hold_ball
 from keepaway_mj.skills.kicking import freeze_ball, kick_to_spot
 from keepaway_mj.skills.look import neck_toward

@@ -11,8 +11,7 @@ import math
 
 from numba import njit
 
-from keepaway_mj.server import wrap_angle
-from keepaway_mj.skills.movement import NONE, move_to, turn_toward
+from keepaway_mj.skills.movement import move_to, turn_toward
 
 
 @njit(cache=True)

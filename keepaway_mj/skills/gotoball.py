@@ -285,17 +285,19 @@ def paced_dash(heading, vx, vy, dx, dy, n, c, out):
 
 
 @njit(cache=True)
-def move_command(x, y, vx, vy, heading, tx, ty, n, c, out):
-  """predictCommandToMoveToPos(P, n, 2.5): fills `out` with the turn or the paced dash that
-  takes the player to (tx, ty) in `n` cycles.
-
-  It turns while P lies farther off the body line (drawn through where the player coasts
-  to in min(n, 4) cycles) than 0.9 × the kickable radius (2× beyond 10 m, 3× beyond 20 m),
-  or lies behind and farther than 2.5 m; with two or more such turns, a close point (n < 4,
-  within 2.5 m) may instead be approached backward after one turn.  Else it dashes.  The
-  framework's 7° test in that loop never acts (see `framework-skills`: C precedence).
-  """
-  qx, qy = coast(x, y, vx, vy, min(n, 4), c)
+def _move_choice(x, y, vx, vy, ux, uy, tx, ty, n, c):
+  """predictCommandToMoveToPos(P, n, 2.5)'s command for a player at (x, y) moving (vx, vy)
+  with its body along the unit vector (ux, uy): (TURN, moment) or (DASH, power), both in
+  the action's units.  See `move_command`; vectors, not angles, as the interception search
+  calls it thousands of times a cycle."""
+  decay = c.player_decay
+  m = min(n, 4)
+  q = 1.0
+  travelled = 0.0
+  for _ in range(m):
+    travelled += q
+    q *= decay
+  qx, qy = x + vx * travelled, y + vy * travelled
   now = math.sqrt((tx - x) ** 2 + (ty - y) ** 2)
   ratio = c.intercept_line_factor
   if now > c.hold_range_far:
@@ -303,29 +305,54 @@ def move_command(x, y, vx, vy, heading, tx, ty, n, c, out):
   elif now > c.hold_range_near:
     ratio *= 2.0
   limit = ratio * c.kickable_radius
-  gap = math.sqrt((tx - qx) ** 2 + (ty - qy) ** 2)
-  aim = math.atan2(ty - qy, tx - qx)
+  dx, dy = tx - qx, ty - qy
+  gap = math.sqrt(dx * dx + dy * dy)
   speed = math.sqrt(vx * vx + vy * vy)
-  h, v, turns, first = heading, speed, 0, 0.0
-  while turns < 5 and (gap * abs(math.sin(aim - h)) > limit or (
-      gap > c.intercept_backward_range and abs(wrap_angle(aim - h)) > 0.5 * math.pi)):
-    moment = max(-1.0, min(1.0, wrap_angle(aim - h) * (1.0 + c.turn_inertia * v) / c.turn_full))
-    if turns == 0:
-      first = moment
-    h = wrap_angle(h + moment * c.turn_full / (1.0 + c.turn_inertia * v))
-    v *= c.player_decay
-    turns += 1
-  if turns > 1 and n < 4 and gap < c.intercept_backward_range:
-    moment = max(-1.0, min(1.0, wrap_angle(aim + math.pi - heading) * (1.0 + c.turn_inertia * speed)
-                           / c.turn_full))
-    back = wrap_angle(heading + moment * c.turn_full / (1.0 + c.turn_inertia * speed))
-    if gap * abs(math.sin(aim - back)) < c.intercept_line_factor * c.kickable_radius:
-      out[0], out[1], out[2] = TURN, 0.0, moment
-      return
-  if turns > 0:
-    out[0], out[1], out[2] = TURN, 0.0, first
-    return
-  paced_dash(heading, vx, vy, tx - x, ty - y, n, c, out)
+  behind_far = gap > c.intercept_backward_range
+  cross, dot = ux * dy - uy * dx, ux * dx + uy * dy      # gap·sin, gap·cos of the aim off the body
+  if abs(cross) > limit or (behind_far and dot < 0.0):
+    gain = 1.0 + c.turn_inertia * speed
+    moment = max(-1.0, min(1.0, math.atan2(cross, dot) * gain / c.turn_full))
+    if n < 4 and gap < c.intercept_backward_range:
+      # A second turn needed too?  Then turning the back to P may do in one.
+      turned = moment * c.turn_full / gain
+      cu, su = math.cos(turned), math.sin(turned)
+      u2x, u2y = ux * cu - uy * su, ux * su + uy * cu
+      cross2 = u2x * dy - u2y * dx
+      if abs(cross2) > limit:
+        back_aim = math.atan2(-cross, -dot)             # the aim turned 180°, off the body
+        back = max(-1.0, min(1.0, back_aim * gain / c.turn_full))
+        turned = back * c.turn_full / gain
+        cu, su = math.cos(turned), math.sin(turned)
+        u3x, u3y = ux * cu - uy * su, ux * su + uy * cu
+        if abs(u3x * dy - u3y * dx) < c.intercept_line_factor * c.kickable_radius:
+          return TURN, back
+    return TURN, moment
+  along = ux * (tx - x) + uy * (ty - y)
+  first = along * (1.0 - decay) / (1.0 - decay ** max(n, 1))
+  first = min(first, c.player_speed_max) - (ux * vx + uy * vy)
+  return DASH, max(-1.0, min(1.0, first / c.dash_accel_full))
+
+
+@njit(cache=True)
+def move_command(x, y, vx, vy, heading, tx, ty, n, c, out):
+  """predictCommandToMoveToPos(P, n, 2.5): fills `out` with the turn or the paced dash that
+  takes the player to (tx, ty) in `n` cycles.
+
+  It turns while P lies farther off the body line (drawn through where the player coasts
+  to in min(n, 4) cycles) than 0.9 × the kickable radius (2× beyond 10 m, 3× beyond 20 m),
+  or lies behind and farther than 2.5 m; with two or more such turns, a close point (n < 4,
+  within 2.5 m) may instead be approached backward after one turn.  Else it dashes
+  (getPowerForDash(P − pos, n): the speed that, decaying, covers the along-body distance in
+  n cycles, less the speed it has).  The framework's 7° test in that loop never acts (see
+  `framework-skills`: C precedence).
+  """
+  kind, value = _move_choice(x, y, vx, vy, math.cos(heading), math.sin(heading), tx, ty, n, c)
+  out[0] = kind
+  if kind == TURN:
+    out[1], out[2] = 0.0, value
+  else:
+    out[1], out[2] = value, 0.0
 
 
 @njit(cache=True)
@@ -369,7 +396,7 @@ def intercept_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, b
   old_x, old_y = chase[0], chase[1]
   has_old = not math.isnan(old_x)
   reach = c.kickable_radius
-  scratch = np.zeros(4)
+  dash_reach = c.dash_accel_full / (1.0 - c.player_decay)
   first = i_min = 100
   i_old = unknown
   d_old, d_best = 100.0, 10.0
@@ -397,11 +424,33 @@ def intercept_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, b
     if first < 100 and not near_old and not safer:
       n += 1
       continue
-    x, y, vx, vy, h = me_x, me_y, me_vx, me_vy, heading
+    x, y, vx, vy = me_x, me_y, me_vx, me_vy
+    ux, uy = math.cos(heading), math.sin(heading)
+    hopeless = False
     for i in range(n):
-      move_command(x, y, vx, vy, h, bx, by, n - i, c, scratch)
-      x, y, vx, vy, h = advance(x, y, vx, vy, h, scratch, c)
-    d = math.sqrt((x - bx) ** 2 + (y - by) ** 2)
+      kind, value = _move_choice(x, y, vx, vy, ux, uy, bx, by, n - i, c)
+      if kind == TURN:
+        turned = value * c.turn_full / (1.0 + c.turn_inertia * math.sqrt(vx * vx + vy * vy))
+        cu, su = math.cos(turned), math.sin(turned)
+        ux, uy = ux * cu - uy * su, ux * su + uy * cu
+      else:
+        a = value * c.dash_accel_full
+        vx, vy = vx + a * ux, vy + a * uy
+        speed = math.sqrt(vx * vx + vy * vy)
+        if speed > c.player_speed_max:
+          vx, vy = vx * c.player_speed_max / speed, vy * c.player_speed_max / speed
+      x, y = x + vx, y + vy
+      vx, vy = vx * c.player_decay, vy * c.player_decay
+      if kind == TURN and i + 1 < n:
+        # A turn costs a cycle of running: stop once even straight full dashes from here
+        # (each moves the player at most dash_accel / (1 − decay) from its coasting path)
+        # could not bring B_n within reach.  It changes nothing but the time taken.
+        left = n - i - 1
+        ex, ey = coast(x, y, vx, vy, left, c)
+        if math.sqrt((ex - bx) ** 2 + (ey - by) ** 2) - left * dash_reach > reach + 1e-9:
+          hopeless = True
+          break
+    d = math.inf if hopeless else math.sqrt((x - bx) ** 2 + (y - by) ** 2)
     if d < reach:
       if i_min == 100:
         first = i_min = n

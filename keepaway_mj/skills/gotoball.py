@@ -1,10 +1,11 @@
-"""GoToBall: interception by simulating the player's own turn-then-dash commands.
+"""GoToBall, and "who gets there first": interception by the player's own commands.
 
-After the framework's `predictCommandToInterceptBall`: the ball's path is predicted
-under decay; for each coming cycle t the player's own moveToPos commands toward the
-ball's position at t are simulated, and the first t at which the player would have
-the ball within reach is the interception.  The same search answers "who gets there
-first" for every player.
+`intercept_ball` is the framework's `predictCommandToInterceptBall`, which GoToBall steers by:
+for each coming cycle n the player's own `predictCommandToMoveToPos` commands toward the
+ball's position at n are simulated, the first n that brings the ball within kicking range
+is the interception, and last cycle's point is kept while it stays good.  `intercept` is
+ours, cheaper, for "who gets there first" among teammates (Figure 2): the first t at which
+a player's turn-then-dash commands would reach the ball.
 
 When the interception is fewer than 3 cycles away the command comes from the framework's
 `interceptClose` instead, if it has one (`predictCommandToInterceptBall`): a dash that
@@ -270,18 +271,6 @@ def coast(x, y, vx, vy, n, c):
   """Where a player coasting (no dash) will be after `n` cycles."""
   travelled = (1.0 - c.player_decay ** n) / (1.0 - c.player_decay)
   return x + vx * travelled, y + vy * travelled
-
-
-@njit(cache=True)
-def paced_dash(heading, vx, vy, dx, dy, n, c, out):
-  """getPowerForDash(d, n): the dash whose speed, decaying, covers the along-body part of
-  (dx, dy) in `n` cycles (at most the top speed), less the speed the player already has."""
-  ux, uy = math.cos(heading), math.sin(heading)
-  n = max(n, 1)
-  first = (dx * ux + dy * uy) * (1.0 - c.player_decay) / (1.0 - c.player_decay ** n)
-  first = min(first, c.player_speed_max) - (vx * ux + vy * uy)
-  out[0], out[2] = DASH, 0.0
-  out[1] = max(-1.0, min(1.0, first / c.dash_accel_full))
 
 
 @njit(cache=True)

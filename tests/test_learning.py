@@ -122,12 +122,13 @@ def test_bad_learner_parameters_are_rejected():
 
 
 def test_a_seeded_short_run_improves_and_beats_hand_coded(tmp_path):
-  # Measured (seed 0, 4 simulated hours, α = 0.25): 1,257 episodes; the first 400 average
-  # 9.69 s, the last 400 12.62 s; hand-coded (2001) holds 10.28 ± 0.74 s over 400 episodes.
-  # The learner starts below hand-coded in this game (README, Figure 7) and is past it,
-  # by more than its interval and a second, within 4 hours.
+  # Measured (seed 0, 6 simulated hours, α = 0.25; the framework's skills, 2026-12-15):
+  # 1,744 episodes; the first 400 average 9.35 s, the last 400 14.55 s; hand-coded (2001)
+  # holds 11.41 ± 0.88 s over 400 episodes.  The learner starts below hand-coded in this game
+  # (README, Figure 7: its moving average passes it after 1.6–3.2 hours) and is past it, by
+  # more than its interval and a second, within 6 hours.
   from keepaway_mj.experiments import benchmarks
-  config = learning.LearnConfig(hours=4.0, alpha=0.25, seed=0, window=400)
+  config = learning.LearnConfig(hours=6.0, alpha=0.25, seed=0, window=400)
   result = learning.run(config, tmp_path)
   rows = learning.read_curve(tmp_path / "curve.csv")
   durations = np.array([r[2] for r in rows])

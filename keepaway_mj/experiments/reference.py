@@ -51,26 +51,40 @@ def taken_share(reasons, durations_s, hours: float = 0.0, window: int = WINDOW) 
   return float(np.mean(np.asarray(reasons)[last - window + 1:last + 1] == "taken"))
 
 
-def read_kwy(path) -> tuple[list, list]:
-  """(durations in s, end reasons) of a `.kwy` episode log: the server's (duration in cycles,
-  reason t or o) or ours (duration in s, reason taken, out or time)."""
-  durations, reasons = [], []
-  server = {"t": "taken", "o": "out"}
+SERVER_REASONS = {"t": "taken", "o": "out"}
+
+
+def _not_a_row(path, n, line):
+  return ValueError(f"{path}:{n} is not a .kwy episode line: {line.strip()!r}")
+
+
+def kwy_rows(path, numbers):
+  """The episode lines of a `.kwy` log, each as its five fields with the first four turned by
+  `numbers` (four callables), checked: the server's (episode, start cycle, end cycle, duration
+  in cycles, reason t or o) or ours (the same with the duration in s and the reason taken, out
+  or time)."""
   ours = (*coach.END_REASONS[1:], "time")      # the coach's, and the task's time limit
   with open(path) as f:
     for n, line in enumerate(f, 1):
       if not line.strip() or line.startswith("#"):
         continue
       fields = line.split()
+      if len(fields) != 5 or fields[4] not in (*SERVER_REASONS, *ours):
+        raise _not_a_row(path, n, line)
       try:
-        if len(fields) != 5 or fields[4] not in (*server, *ours):
-          raise ValueError
-        if fields[4] in server:
-          durations.append(int(fields[3]) / 10.0)
-          reasons.append(server[fields[4]])
-        else:
-          durations.append(float(fields[3]))
-          reasons.append(fields[4])
+        yield [f(x) for f, x in zip(numbers, fields)] + [fields[4]]
       except ValueError:
-        raise ValueError(f"{path}:{n} is not a .kwy episode line: {line.strip()!r}") from None
+        raise _not_a_row(path, n, line) from None
+
+
+def read_kwy(path) -> tuple[list, list]:
+  """(durations in s, end reasons) of a `.kwy` episode log, the server's or ours."""
+  durations, reasons = [], []
+  for *_, duration, reason in kwy_rows(path, (str, str, str, float)):
+    if reason in SERVER_REASONS:
+      durations.append(duration / 10.0)
+      reasons.append(SERVER_REASONS[reason])
+    else:
+      durations.append(duration)
+      reasons.append(reason)
   return durations, reasons

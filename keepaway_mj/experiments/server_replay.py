@@ -22,6 +22,7 @@ import numpy as np
 from keepaway_mj import atomic
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policy_space import Team
+from keepaway_mj.experiments import reference
 from keepaway_mj.skills import SKILL_NAMES
 from keepaway_mj.tasks import keepaway as keepaway_task
 
@@ -36,12 +37,7 @@ FIELDS = ("cycle", "episode", "ball", "players", "counts")
 def _episodes(kwy_path, episodes):
   """(start, end) cycles of the log's first `episodes` whole episodes (the first, begun before
   the players were ready, is skipped)."""
-  rows = []
-  with open(kwy_path) as f:
-    for line in f:
-      if line[:1].isdigit():
-        parts = line.split()
-        rows.append((int(parts[1]), int(parts[2])))
+  rows = [(start, end) for _, start, end, *_ in reference.kwy_rows(kwy_path, (int, int, int, int))]
   rows = rows[1:episodes + 1]
   if not rows:
     raise ValueError(f"{kwy_path} holds no whole episode")

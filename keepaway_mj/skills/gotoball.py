@@ -19,7 +19,8 @@ import numpy as np
 from numba import njit
 
 from keepaway_mj.server import wrap_angle
-from keepaway_mj.skills.movement import DASH, TURN, advance, dash_along, move_to, turn_toward
+from keepaway_mj.skills.movement import (DASH, TURN, advance, body_line_tolerance, dash_along,
+                                         move_to, turn_toward)
 
 # Team-frame 0° in the server's frame.  The framework's left team (the keepers) plays in the
 # server's coordinates, the right team (the takers) in them turned 180°; interceptClose wants
@@ -280,20 +281,14 @@ def _move_choice(x, y, vx, vy, ux, uy, tx, ty, n, c):
   the action's units.  See `move_command`; vectors, not angles, as the interception search
   calls it thousands of times a cycle."""
   decay = c.player_decay
-  m = min(n, 4)
+  # `coast` over min(n, 4) cycles, summed term by term: cheaper here than its power.
   q = 1.0
   travelled = 0.0
-  for _ in range(m):
+  for _ in range(min(n, 4)):
     travelled += q
     q *= decay
   qx, qy = x + vx * travelled, y + vy * travelled
-  now = math.sqrt((tx - x) ** 2 + (ty - y) ** 2)
-  ratio = c.intercept_line_factor
-  if now > c.hold_range_far:
-    ratio *= 3.0
-  elif now > c.hold_range_near:
-    ratio *= 2.0
-  limit = ratio * c.kickable_radius
+  limit = body_line_tolerance(math.sqrt((tx - x) ** 2 + (ty - y) ** 2), c)
   dx, dy = tx - qx, ty - qy
   gap = math.sqrt(dx * dx + dy * dy)
   speed = math.sqrt(vx * vx + vy * vy)
@@ -417,6 +412,7 @@ def intercept_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, b
     ux, uy = math.cos(heading), math.sin(heading)
     hopeless = False
     for i in range(n):
+      # `advance` with the body as a unit vector, as `_move_choice` takes it.
       kind, value = _move_choice(x, y, vx, vy, ux, uy, bx, by, n - i, c)
       if kind == TURN:
         turned = value * c.turn_full / (1.0 + c.turn_inertia * math.sqrt(vx * vx + vy * vy))

@@ -25,7 +25,7 @@ from keepaway_mj.skills.movement import turn_toward
 @njit(cache=True)
 def hold_spot(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, opp_x, opp_y, opp_heading,
               distance, c):
-  """(x, y, facing): where the held ball should be next cycle, and which way to face.
+  """(x, y): where the held ball should be next cycle.
 
   `opp_heading` NaN (the opponent's body not perceived) puts the spot straight away.
   """
@@ -44,9 +44,8 @@ def hold_spot(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, opp_x, opp_y, o
       side = 1.0 if turned <= 0.0 else -1.0
       angle = away + side * c.hold_offset
   else:
-    away = heading
     angle = heading
-  return next_x + distance * math.cos(angle), next_y + distance * math.sin(angle), away
+  return next_x + distance * math.cos(angle), next_y + distance * math.sin(angle)
 
 
 @njit(cache=True)
@@ -55,8 +54,8 @@ def hold_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_v
   """Fills `out` with this cycle's HoldBall command, shielding from the opponent at (opp_x, opp_y)
   whose body faces `opp_heading` (NaN: not perceived, shield straight away); `ratio` is
   holdBall's argument and `goal_x` the opponent goal's x (−52.5 for the takers)."""
-  x, y, _ = hold_spot(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, opp_x, opp_y,
-                      opp_heading, distance, c)
+  x, y = hold_spot(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, opp_x, opp_y,
+                   opp_heading, distance, c)
   next_x, next_y = me_x + me_vx, me_y + me_vy
   # The test as written: the spot's angle relative to the body, used as a global angle,
   # `ratio` metres (not the spot's distance) from the body's position now.

@@ -39,11 +39,12 @@ def dash_along(heading, vx, vy, distance, c, out):
 @njit(cache=True)
 def body_line_tolerance(distance, c):
   """How far off the body line a point may lie before an interception turns toward it:
-  0.9 × the kickable radius, doubled beyond 10 m and tripled beyond 20 m."""
+  0.9 × the kickable radius, doubled beyond 10 m and tripled beyond 20 m (strictly beyond, as
+  `predictCommandTurnTowards` has it)."""
   tol = c.intercept_line_factor * c.kickable_radius
-  if distance >= c.hold_range_far:
+  if distance > c.hold_range_far:
     return 3.0 * tol
-  if distance >= c.hold_range_near:
+  if distance > c.hold_range_near:
     return 2.0 * tol
   return tol
 

@@ -94,7 +94,7 @@ def paper_2001(me, pos, vel, facing, conf, heading, neck, keepers, speed, chase,
 def framework_2005(me, pos, vel, facing, conf, heading, neck, keepers, speed, chase, c, out):
   """Fills `out` with taker object `me`'s command from its beliefs; returns its skill."""
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
-  bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
+  bx, by = pos[0, 0], pos[0, 1]
   takers_from = keepers + 1
   rank = rank_to_ball(pos, me, takers_from, pos.shape[0])
   ball_angle = math.atan2(by - my, bx - mx)

@@ -6,16 +6,16 @@ is keyed on this file alone, so a baked-in global would outlive an edit of param
 
 import math
 
-from numba import njit
+from keepaway_mj.kernels import kernel
 
 
-@njit(cache=True)
+@kernel
 def wrap_angle(a):
   """Wraps an angle to [-pi, pi)."""
   return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
-@njit(cache=True)
+@kernel
 def clip_norm(x, y, limit):
   """Scales the vector (x, y) down to norm `limit` if it is longer."""
   norm = math.sqrt(x * x + y * y)
@@ -24,7 +24,7 @@ def clip_norm(x, y, limit):
   return x * limit / norm, y * limit / norm
 
 
-@njit(cache=True)
+@kernel
 def kick_effectiveness(distance, angle, touch, margin, dir_weight, dist_weight):
   """The server's kick factor f = 1 − w_dir·|angle|/π − w_dist·gap/margin, in [0.5, 1].
 

@@ -5,11 +5,11 @@ index from the forward's state variables; `end_episode(cycle)` tells it an episo
 """
 
 import numpy as np
-from numba import njit
 
 from keepaway_mj import params
 from keepaway_mj.decisions import pass_evaluation, state_variables
 from keepaway_mj.decisions.pass_evaluation import PassEvaluator
+from keepaway_mj.kernels import kernel
 from keepaway_mj.registry import Registry
 
 F = params.FRAMEWORK
@@ -57,7 +57,7 @@ class Random(DecisionPolicy):
     return int(self.random.integers(self.keepers))
 
 
-@njit(cache=True)
+@kernel
 def _hand2005(state, k1_t1, mate_open, mate_angle, hold_range, dist_weight, threshold):
   """The 2005 rule on one state vector; returns the action."""
   if state[k1_t1] > hold_range:
@@ -70,7 +70,7 @@ def _hand2005(state, k1_t1, mate_open, mate_angle, hold_range, dist_weight, thre
   return best + 1 if best_score > threshold else 0
 
 
-@njit(cache=True)
+@kernel
 def _hand2001(state, k1_t1, mate_open, features, mean, std, weights, bias, hold_range):
   """The 2001 rule on one state vector; `features` are the evaluator's (mates, 5) indices."""
   if state[k1_t1] > hold_range:

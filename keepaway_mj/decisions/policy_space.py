@@ -15,11 +15,11 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from keepaway_mj import constants
 from keepaway_mj.decisions.state_variables import count as state_variables_count
 from keepaway_mj.decisions.state_variables import state_variables
+from keepaway_mj.kernels import kernel
 from keepaway_mj.skills import DECIDE, FIND_BALL, GETOPEN, GOTOBALL, HOLD, PASS
 from keepaway_mj.skills import worldmodel
 from keepaway_mj.skills.getopen import get_open_command
@@ -33,7 +33,7 @@ from keepaway_mj.skills import taker
 from keepaway_mj.skills.taker import nearest
 
 
-@njit(cache=True)
+@kernel
 def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, passing_to, chase, c,
                     out):
   """Figure 2 for one forward, keeper object `me`: fills `out`; returns its skill.
@@ -100,7 +100,7 @@ def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, passing_
   return GOTOBALL
 
 
-@njit(cache=True)
+@kernel
 def _get_open(me, pos, vel, heading, neck, speed, origin_x, origin_y, keepers, c, out):
   """GetOpen for a pass expected from (origin_x, origin_y), looking toward the centre."""
   get_open_command(me, pos, vel, heading, origin_x, origin_y, keepers + 1, c, out)
@@ -108,7 +108,7 @@ def _get_open(me, pos, vel, heading, neck, speed, origin_x, origin_y, keepers, c
   return GETOPEN
 
 
-@njit(cache=True)
+@kernel
 def _opponent_within(pos, x, y, first, distance):
   for j in range(first, pos.shape[0]):
     if (pos[j, 0] - x) ** 2 + (pos[j, 1] - y) ** 2 <= distance * distance:
@@ -116,7 +116,7 @@ def _opponent_within(pos, x, y, first, distance):
   return False
 
 
-@njit(cache=True)
+@kernel
 def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepers,
                takers_strategy, passing_to, bundle, belief_pos, belief_vel, belief_heading,
                confidence, kicked, modes, rows, states, teammates, chase,
@@ -151,7 +151,7 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepe
   return deciding
 
 
-@njit(cache=True)
+@kernel
 def _plan(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepers, takers_strategy,
           memory, world, bundle):
   """`team_cycle` on the team's and the world model's records."""
@@ -163,7 +163,7 @@ def _plan(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepers, t
                     m.neck)
 
 
-@njit(cache=True)
+@kernel
 def _carry_out(i, action, heading, neck, keepers, memory, world, bundle):
   """`possession_command` on the team's and the world model's records."""
   m, w = memory[0], world[0]
@@ -173,7 +173,7 @@ def _carry_out(i, action, heading, neck, keepers, memory, world, bundle):
                             m.power, m.direction, m.neck)
 
 
-@njit(cache=True)
+@kernel
 def possession_command(i, action, teammates, belief_pos, belief_vel, belief_heading, confidence,
                        heading, neck,
                        keepers, passing_to, bundle, rows, kicked, command, power, direction,
@@ -203,7 +203,7 @@ def possession_command(i, action, teammates, belief_pos, belief_vel, belief_head
   return skill
 
 
-@njit(cache=True)
+@kernel
 def as_sent(value, scale):
   """A command value as the framework's players send it: ×`scale` (100 for a power, 180 for
   an angle in degrees) written as a C int (`%d`), so truncated toward zero."""
@@ -213,7 +213,7 @@ def as_sent(value, scale):
   return float(int(value * scale + nudge)) / scale
 
 
-@njit(cache=True)
+@kernel
 def send_row(i, rows, belief_pos, heading, c, kicked, command, power, direction, neck):
   """Copies player i's command row into the action arrays, as the framework sends it
   (`as_sent`), and remembers its own kick as it believes it: unrounded, as the framework's

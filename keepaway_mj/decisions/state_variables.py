@@ -11,7 +11,8 @@ are 4K + 2T − 3:
 import math
 
 import numpy as np
-from numba import njit
+
+from keepaway_mj.kernels import kernel
 
 
 def count(keepers: int, takers: int) -> int:
@@ -39,7 +40,7 @@ class Layout:
     self.mate_angle = slice(1 + 3 * k + 2 * t, 1 + 4 * k + 2 * t)  # min_j ang(Ki,K1,Tj)
 
 
-@njit(cache=True)
+@kernel
 def by_distance(pos, origin, first, last):
   """Object indices in [first, last), except `origin`, sorted by distance to object `origin`."""
   idx = np.array([j for j in range(first, last) if j != origin])
@@ -49,17 +50,17 @@ def by_distance(pos, origin, first, last):
   return idx[np.argsort(d, kind="mergesort")]
 
 
-@njit(cache=True)
+@kernel
 def _dist(pos, a, b):
   return math.sqrt((pos[a, 0] - pos[b, 0]) ** 2 + (pos[a, 1] - pos[b, 1]) ** 2)
 
 
-@njit(cache=True)
+@kernel
 def _dist_c(pos, a):
   return math.sqrt(pos[a, 0] ** 2 + pos[a, 1] ** 2)
 
 
-@njit(cache=True)
+@kernel
 def _angle_deg(pos, a, vertex, b):
   """Unsigned angle a–vertex–b in degrees."""
   ax, ay = pos[a, 0] - pos[vertex, 0], pos[a, 1] - pos[vertex, 1]
@@ -67,7 +68,7 @@ def _angle_deg(pos, a, vertex, b):
   return abs(math.degrees(math.atan2(ax * by - ay * bx, ax * bx + ay * by)))
 
 
-@njit(cache=True)
+@kernel
 def state_variables(pos, k1, keepers):
   """The 4K + 2T − 3 state variables for forward object `k1` (objects: ball, keepers, takers).
 

@@ -11,9 +11,9 @@ import inspect
 import json
 
 import numpy as np
-from numba import njit
 
 from keepaway_mj.decisions.policies import DecisionPolicy
+from keepaway_mj.kernels import kernel
 from keepaway_mj.registry import Registry
 from keepaway_mj.tilecoding import update, values
 
@@ -22,7 +22,7 @@ LEARNERS = Registry("learner")
 OPTIONS = ("alpha", "gamma", "epsilon", "lam", "counter")
 
 
-@njit(cache=True)
+@kernel
 def greedy(q):
   """(the first action of highest value, how many share that value); 0 of them if q has NaN."""
   best, ties = 0, 1

@@ -23,15 +23,15 @@ discounted.
 """
 
 import numpy as np
-from numba import njit
 
+from keepaway_mj.kernels import kernel
 from keepaway_mj.learning.base import LEARNERS, TileLearner
 from keepaway_mj.tilecoding import update, values
 
 COUNTERS = ("cycles", "paper")
 
 
-@njit(cache=True)
+@kernel
 def _update_rl(weights, tiles, action, reward, counter, powers, step_size, next_q):
   """UpdateRL(reward) of one forward's (action, tiles); `next_q` empty at the end.  Returns δ."""
   target = reward * powers[counter - 1]
@@ -42,7 +42,7 @@ def _update_rl(weights, tiles, action, reward, counter, powers, step_size, next_
   return td_error
 
 
-@njit(cache=True)
+@kernel
 def _owed_updates(weights, tiles, forward, cycle, paper, powers, step_size, pending, counter,
                   last_action, last_tiles, last_cycle, updated, td_errors, q_out):
   """Every update owed when `forward` decides at `tiles`, UpdateRL(0), or with forward −1

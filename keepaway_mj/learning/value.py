@@ -12,12 +12,12 @@ its own return (the −1 at the end, discounted).
 """
 
 import numpy as np
-from numba import njit
 
+from keepaway_mj.kernels import kernel
 from keepaway_mj.tilecoding import tiles_into
 
 
-@njit(cache=True)
+@kernel
 def _value(w, tiles):
   v = 0.0
   for k in range(tiles.shape[0]):
@@ -25,7 +25,7 @@ def _value(w, tiles):
   return v
 
 
-@njit(cache=True)
+@kernel
 def _mc_pass(x, g, order, step, w, variables, widths, starts, counts, tilings, memory, n_tiles):
   tiles = np.empty(n_tiles, np.int64)
   for i in order:
@@ -35,7 +35,7 @@ def _mc_pass(x, g, order, step, w, variables, widths, starts, counts, tilings, m
       w[tiles[k]] += delta
 
 
-@njit(cache=True)
+@kernel
 def _td_pass(x, g, cycles, episodes, gamma, step, w, variables, widths, starts, counts, tilings,
              memory, n_tiles):
   here = np.empty(n_tiles, np.int64)
@@ -53,7 +53,7 @@ def _td_pass(x, g, cycles, episodes, gamma, step, w, variables, widths, starts, 
       w[here[k]] += delta
 
 
-@njit(cache=True)
+@kernel
 def _predict(x, w, variables, widths, starts, counts, tilings, memory, n_tiles, out):
   tiles = np.empty(n_tiles, np.int64)
   for i in range(x.shape[0]):

@@ -9,12 +9,12 @@ The player runs there with moveToPos and, once within 1.5 m, turns to face the b
 
 import math
 
-from numba import njit
 
+from keepaway_mj.kernels import kernel
 from keepaway_mj.skills.movement import move_to, turn_toward
 
 
-@njit(cache=True)
+@kernel
 def pass_blocked(origin_x, origin_y, x, y, pos, takers_from, c):
   """Whether any taker (objects takers_from..) stands in the pass cone from origin to (x, y)."""
   dx, dy = x - origin_x, y - origin_y
@@ -30,7 +30,7 @@ def pass_blocked(origin_x, origin_y, x, y, pos, takers_from, c):
   return False
 
 
-@njit(cache=True)
+@kernel
 def congestion(x, y, pos, me):
   """Sum over every player but `me` (an object index) of 1/distance to (x, y)."""
   total = 0.0
@@ -40,7 +40,7 @@ def congestion(x, y, pos, me):
   return total
 
 
-@njit(cache=True)
+@kernel
 def get_open(me, pos, origin_x, origin_y, takers_from, c):
   """The point (x, y) player object `me` should get open at, given the expected pass origin."""
   best_x, best_y, best = 0.0, 0.0, math.inf
@@ -57,7 +57,7 @@ def get_open(me, pos, origin_x, origin_y, takers_from, c):
   return best_x, best_y
 
 
-@njit(cache=True)
+@kernel
 def get_open_command(me, pos, vel, heading, origin_x, origin_y, takers_from, c, out):
   """Fills `out` with this cycle's GetOpen command for player object `me`."""
   x, y = get_open(me, pos, origin_x, origin_y, takers_from, c)

@@ -16,8 +16,8 @@ in reach, or a collision with the ball, or a braking dash; see `intercept_close`
 import math
 
 import numpy as np
-from numba import njit
 
+from keepaway_mj.kernels import kernel
 from keepaway_mj.server import wrap_angle
 from keepaway_mj.skills.movement import (DASH, TURN, advance, body_line_tolerance, dash_along,
                                          move_to, turn_toward)
@@ -28,20 +28,20 @@ from keepaway_mj.skills.movement import (DASH, TURN, advance, body_line_toleranc
 KEEPERS_FORWARD, TAKERS_FORWARD = 0.0, math.pi
 
 
-@njit(cache=True)
+@kernel
 def ball_after(ball_x, ball_y, ball_vx, ball_vy, t, c):
   """Where a free ball will be after `t` cycles (its stored velocity moves it, then decays)."""
   travelled = (1.0 - c.ball_decay ** t) / (1.0 - c.ball_decay)
   return ball_x + ball_vx * travelled, ball_y + ball_vy * travelled
 
 
-@njit(cache=True)
+@kernel
 def reach_radius(c):
   """Centre distance at which the ball counts as reached: kickable, with a margin for noise."""
   return c.kickable_radius - 0.1 * c.kickable_margin
 
 
-@njit(cache=True)
+@kernel
 def cycles_to(x, y, vx, vy, heading, tx, ty, limit, c, scratch):
   """Cycles the player needs to bring (tx, ty) within reach by its own commands; `limit` + 1 if
   it needs more than `limit`.
@@ -79,7 +79,7 @@ def cycles_to(x, y, vx, vy, heading, tx, ty, limit, c, scratch):
   return limit + 1
 
 
-@njit(cache=True)
+@kernel
 def intercept(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c,
               horizon=-1):
   """(t, x, y): the earliest cycle t at which the player can have the ball, and where.
@@ -105,7 +105,7 @@ def intercept(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_v
   return horizon + 1, x, y
 
 
-@njit(cache=True)
+@kernel
 def nearest_known_distance(pos, conf, x, y, first, last, c):
   """Distance from (x, y) to the nearest of objects [first, last) believed with at least the
   known confidence (the framework's `getClosestInSetTo`); inf if there is none."""
@@ -116,7 +116,7 @@ def nearest_known_distance(pos, conf, x, y, first, last, c):
   return best
 
 
-@njit(cache=True)
+@kernel
 def _dash_to(x, y, vx, vy, heading, tx, ty, c, out):
   """dashToPoint(T, 1): fills `out` with the dash that covers the distance to (tx, ty) along the
   body this cycle (at most the top speed); returns where the player ends, by `advance`."""
@@ -126,13 +126,13 @@ def _dash_to(x, y, vx, vy, heading, tx, ty, c, out):
   return nx, ny
 
 
-@njit(cache=True)
+@kernel
 def _within(x, y, px, py, distance):
   """Whether (x, y) lies closer than `distance` to (px, py)."""
   return (x - px) ** 2 + (y - py) ** 2 < distance * distance
 
 
-@njit(cache=True)
+@kernel
 def _collide_with_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy,
                        forward, c, out):
   """collideWithBall: fills `out` with a turn or dash after which the player touches the ball
@@ -156,7 +156,7 @@ def _collide_with_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_v
   return _within(nx, ny, b1x, b1y, c.touch)
 
 
-@njit(cache=True)
+@kernel
 def intercept_close(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy,
                     forward, opp_distance, c, out):
   """interceptClose: fills `out[:3]` with a command that has the ball in reach within two
@@ -267,14 +267,14 @@ def intercept_close(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, 
   return False
 
 
-@njit(cache=True)
+@kernel
 def coast(x, y, vx, vy, n, c):
   """Where a player coasting (no dash) will be after `n` cycles."""
   travelled = (1.0 - c.player_decay ** n) / (1.0 - c.player_decay)
   return x + vx * travelled, y + vy * travelled
 
 
-@njit(cache=True)
+@kernel
 def _move_choice(x, y, vx, vy, ux, uy, tx, ty, n, c):
   """predictCommandToMoveToPos(P, n, 2.5)'s command for a player at (x, y) moving (vx, vy)
   with its body along the unit vector (ux, uy): (TURN, moment) or (DASH, power), both in
@@ -318,7 +318,7 @@ def _move_choice(x, y, vx, vy, ux, uy, tx, ty, n, c):
   return DASH, max(-1.0, min(1.0, first / c.dash_accel_full))
 
 
-@njit(cache=True)
+@kernel
 def move_command(x, y, vx, vy, heading, tx, ty, n, c, out):
   """predictCommandToMoveToPos(P, n, 2.5): fills `out` with the turn or the paced dash that
   takes the player to (tx, ty) in `n` cycles.
@@ -339,7 +339,7 @@ def move_command(x, y, vx, vy, heading, tx, ty, n, c, out):
     out[1], out[2] = value, 0.0
 
 
-@njit(cache=True)
+@kernel
 def intercept_command(t, x, y, me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx,
                       ball_vy, forward, opp_distance, c, out):
   """Fills `out` with the command toward interception (t, x, y): interceptClose's when it is
@@ -359,7 +359,7 @@ def intercept_command(t, x, y, me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y
   move_command(me_x, me_y, me_vx, me_vy, heading, x, y, t, c, out)
 
 
-@njit(cache=True)
+@kernel
 def intercept_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, chase,
                    c):
   """(n, x, y): the framework's `predictCommandToInterceptBall` choice of where to meet the ball.
@@ -453,7 +453,7 @@ def intercept_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, b
   return chosen, x, y
 
 
-@njit(cache=True)
+@kernel
 def go_to_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, forward,
                opp_distance, chase, c, out):
   """Fills `out` with the command toward the interception point; returns the cycles it needs.

@@ -15,14 +15,14 @@ goal, (±52.5, 0) in the team's frame, instead of kicking.
 
 import math
 
-from numba import njit
 
+from keepaway_mj.kernels import kernel
 from keepaway_mj.server import wrap_angle
 from keepaway_mj.skills.kicking import kick_close_to_body
 from keepaway_mj.skills.movement import turn_toward
 
 
-@njit(cache=True)
+@kernel
 def hold_spot(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, opp_x, opp_y, opp_heading,
               distance, c):
   """(x, y): where the held ball should be next cycle.
@@ -48,7 +48,7 @@ def hold_spot(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, opp_x, opp_y, o
   return next_x + distance * math.cos(angle), next_y + distance * math.sin(angle)
 
 
-@njit(cache=True)
+@kernel
 def hold_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, opp_x, opp_y,
               distance, ratio, goal_x, c, out, opp_heading=math.nan):
   """Fills `out` with this cycle's HoldBall command, shielding from the opponent at (opp_x, opp_y)

@@ -2,13 +2,13 @@
 
 import math
 
-from numba import njit
 
 from keepaway_mj import server
+from keepaway_mj.kernels import kernel
 from keepaway_mj.skills.movement import KICK
 
 
-@njit(cache=True)
+@kernel
 def kick_gain(me_x, me_y, heading, ball_x, ball_y, c):
   """m/cycle of ball acceleration a full-power kick gives from here: 2.7 · the kick factor f."""
   dx, dy = ball_x - me_x, ball_y - me_y
@@ -18,7 +18,7 @@ def kick_gain(me_x, me_y, heading, ball_x, ball_y, c):
       distance, angle, c.touch, c.kickable_margin, c.kick_dir_weight, c.kick_dist_weight)
 
 
-@njit(cache=True)
+@kernel
 def kick_accel(heading, ax, ay, gain, out):
   """Fills `out` with the kick that adds (ax, ay) to the ball, at most full power."""
   need = math.sqrt(ax * ax + ay * ay)
@@ -27,7 +27,7 @@ def kick_accel(heading, ax, ay, gain, out):
   out[2] = server.wrap_angle(math.atan2(ay, ax) - heading) / math.pi
 
 
-@njit(cache=True)
+@kernel
 def kick_to_velocity(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, want_vx, want_vy, c,
                      out):
   """Fills `out` with the kick that changes the ball's velocity to (want_vx, want_vy), as near as
@@ -39,7 +39,7 @@ def kick_to_velocity(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, want
   return math.sqrt(ax * ax + ay * ay) / gain
 
 
-@njit(cache=True)
+@kernel
 def kick_to_spot(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c, out):
   """Fills `out` with the kick that puts the ball on (x, y) next cycle; returns the power fraction
   needed (> 1: one kick cannot)."""
@@ -47,7 +47,7 @@ def kick_to_spot(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c,
                           y - ball_y, c, out)
 
 
-@njit(cache=True)
+@kernel
 def freeze_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c, out):
   """Fills `out` with freezeBall's kick: stop the ball, or, if it would then lie out of easy
   reach of where the body will be (0.8 × 1.085 m), kick it toward the body instead, to
@@ -65,7 +65,7 @@ def freeze_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball
   kick_to_spot(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c, out)
 
 
-@njit(cache=True)
+@kernel
 def kick_close_to_body(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, x, y,
                        c, out):
   """Fills `out` with kickBallCloseToBody's command to put the ball on (x, y) next cycle.

@@ -10,19 +10,19 @@ show it the takers behind its back.
 
 import math
 
-from numba import njit
 
+from keepaway_mj.kernels import kernel
 from keepaway_mj.server import wrap_angle
 from keepaway_mj.skills.movement import TURN, turn_effect
 
 
-@njit(cache=True)
+@kernel
 def _neck_to(want, neck, c, out):
   """Sets out[3], the turn_neck (clipped to one cycle's) from `neck` toward `want`."""
   out[3] = max(-1.0, min(1.0, (want - neck) / c.turn_full))
 
 
-@njit(cache=True)
+@kernel
 def neck_toward(heading, neck, speed, angle, c, out):
   """Sets out[3], the turn_neck that points body + neck at `angle` after this cycle's body turn."""
   if out[0] == TURN:
@@ -30,7 +30,7 @@ def neck_toward(heading, neck, speed, angle, c, out):
   _neck_to(max(-c.neck_max, min(c.neck_max, wrap_angle(angle - heading))), neck, c, out)
 
 
-@njit(cache=True)
+@kernel
 def scan_neck(me, pos, conf, heading, neck, speed, c, out):
   """Sets out[3] to look at the player (not `me`) seen longest ago, or, if one was never seen
   (or forgotten), to swing the neck to its other limit, sweeping body ± (90° + half the cone)."""
@@ -47,13 +47,13 @@ def scan_neck(me, pos, conf, heading, neck, speed, c, out):
     _neck_to(-c.neck_max if neck >= 0.0 else c.neck_max, neck, c, out)
 
 
-@njit(cache=True)
+@kernel
 def align_neck(neck, c, out):
   """Sets out[3] to bring the neck back in line with the body."""
   out[3] = max(-1.0, min(1.0, -neck / c.turn_full))
 
 
-@njit(cache=True)
+@kernel
 def search_ball(heading, speed, c, out):
   """Turns the body a quarter circle with the neck aligned: a 90° cone sweeps the field in four."""
   out[0], out[1] = TURN, 0.0

@@ -6,20 +6,20 @@ functions fill the first three, `look.neck_toward` the fourth.
 
 import math
 
-from numba import njit
 
+from keepaway_mj.kernels import kernel
 from keepaway_mj.server import wrap_angle
 
 NONE, DASH, TURN, KICK = 0.0, 1.0, 2.0, 3.0
 
 
-@njit(cache=True)
+@kernel
 def turn_effect(direction, speed, c):
   """Radians a turn command `direction` (×180°) turns a player with stored speed `speed`."""
   return direction * c.turn_full / (1.0 + c.turn_inertia * speed)
 
 
-@njit(cache=True)
+@kernel
 def turn_toward(heading, angle, speed, c, out):
   """Turns the body toward `angle`, as far as one cycle allows at this speed."""
   moment = wrap_angle(angle - heading) * (1.0 + c.turn_inertia * speed)
@@ -27,7 +27,7 @@ def turn_toward(heading, angle, speed, c, out):
   out[2] = max(-1.0, min(1.0, moment / c.turn_full))
 
 
-@njit(cache=True)
+@kernel
 def dash_along(heading, vx, vy, distance, c, out):
   """Dashes along the body so that this cycle covers `distance` m (negative: backward), as near
   as full power allows."""
@@ -36,7 +36,7 @@ def dash_along(heading, vx, vy, distance, c, out):
   out[1] = max(-1.0, min(1.0, (distance - along) / c.dash_accel_full))
 
 
-@njit(cache=True)
+@kernel
 def body_line_tolerance(distance, c):
   """How far off the body line a point may lie before an interception turns toward it:
   0.9 × the kickable radius, doubled beyond 10 m and tripled beyond 20 m (strictly beyond, as
@@ -49,7 +49,7 @@ def body_line_tolerance(distance, c):
   return tol
 
 
-@njit(cache=True)
+@kernel
 def move_to(x, y, vx, vy, heading, tx, ty, intercepting, c, out):
   """One command toward (tx, ty); fills `out`.
 
@@ -96,7 +96,7 @@ def move_to(x, y, vx, vy, heading, tx, ty, intercepting, c, out):
   turn_toward(heading, math.atan2(ty - (y + vy * two), tx - (x + vx * two)), speed, c, out)
 
 
-@njit(cache=True)
+@kernel
 def advance(x, y, vx, vy, heading, out, c):
   """The player's own state after carrying out `out`, without noise: (x, y, vx, vy, heading)."""
   if out[0] == TURN:

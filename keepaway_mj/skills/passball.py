@@ -12,18 +12,18 @@ continue the pass while the ball stays kickable; they are not new decisions.
 
 import math
 
-from numba import njit
 
+from keepaway_mj.kernels import kernel
 from keepaway_mj.skills.kicking import freeze_ball, kick_close_to_body, kick_gain, kick_to_velocity
 
 
-@njit(cache=True)
+@kernel
 def pass_speed(distance, c):
   """Starting speed (m/cycle) for a pass over `distance` m to arrive at pass_arrival_speed."""
   return c.pass_arrival_speed + distance * (1.0 - c.ball_decay)
 
 
-@njit(cache=True)
+@kernel
 def pass_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, to_x, to_y,
               pressed, c, out):
   """Fills `out` with this cycle's kick of a pass to (to_x, to_y); returns True if it sends the
@@ -55,7 +55,7 @@ def pass_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_v
   return True
 
 
-@njit(cache=True)
+@kernel
 def _to_front(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c, out):
   """Too weak from here: kickBallCloseToBody(0), the ball to the spot just ahead of the body."""
   x = me_x + me_vx + c.front_distance * math.cos(heading)

@@ -18,8 +18,8 @@ takers_strategy=name)` and the command line's `--takers-strategy` then offer it.
 
 import math
 
-from numba import njit
 
+from keepaway_mj.kernels import kernel
 from keepaway_mj.registry import Registry
 from keepaway_mj.skills import FACE_BALL, FIND_BALL, GOTOBALL, HOLD, MARK
 from keepaway_mj.skills.gotoball import TAKERS_FORWARD, go_to_ball, nearest_known_distance
@@ -32,7 +32,7 @@ TAKERS = Registry("taker strategy")
 DEFAULT = "framework-2005"
 
 
-@njit(cache=True)
+@kernel
 def nearest(pos, x, y, first, last, skip):
   """Object index in [first, last), other than `skip`, nearest to (x, y)."""
   best, best_d = first, math.inf
@@ -43,7 +43,7 @@ def nearest(pos, x, y, first, last, skip):
   return best
 
 
-@njit(cache=True)
+@kernel
 def rank_to_ball(pos, me, first, last):
   """How many objects in [first, last) are nearer the ball than `me` (ties by index)."""
   my_d = (pos[me, 0] - pos[0, 0]) ** 2 + (pos[me, 1] - pos[0, 1]) ** 2
@@ -55,7 +55,7 @@ def rank_to_ball(pos, me, first, last):
   return rank
 
 
-@njit(cache=True)
+@kernel
 def _hold_or_go(me, pos, vel, facing, conf, heading, keepers, chase, c, out):
   """Holds a kickable ball away from the keeper nearest it (holdBall(0.3)), or goes to the
   ball; the skill."""
@@ -70,7 +70,7 @@ def _hold_or_go(me, pos, vel, facing, conf, heading, keepers, chase, c, out):
   return GOTOBALL
 
 
-@njit(cache=True)
+@kernel
 def _go(me, pos, vel, conf, heading, keepers, chase, c, out):
   """GoToBall for taker object `me`, whose opponents are the keepers (objects 1..keepers)."""
   mx, my = pos[me, 0], pos[me, 1]
@@ -80,7 +80,7 @@ def _go(me, pos, vel, conf, heading, keepers, chase, c, out):
 
 
 @TAKERS.add("paper-2001", label="every taker goes to the ball (2001 paper)")
-@njit(cache=True)
+@kernel
 def paper_2001(me, pos, vel, facing, conf, heading, neck, keepers, speed, chase, c, out):
   """Fills `out` with taker object `me`'s command from its beliefs; returns its skill."""
   mx, my = pos[me, 0], pos[me, 1]
@@ -90,7 +90,7 @@ def paper_2001(me, pos, vel, facing, conf, heading, neck, keepers, speed, chase,
 
 
 @TAKERS.add("framework-2005", label="nearest holds, second faces the ball, others mark (2005)")
-@njit(cache=True)
+@kernel
 def framework_2005(me, pos, vel, facing, conf, heading, neck, keepers, speed, chase, c, out):
   """Fills `out` with taker object `me`'s command from its beliefs; returns its skill."""
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
@@ -128,7 +128,7 @@ def number(name: str) -> int:
   return list(TAKERS).index(name)
 
 
-@njit(cache=True)
+@kernel
 def play(strategy, me, pos, vel, facing, conf, heading, neck, keepers, chase, c, out):
   """Taker `me`'s command by strategy number `strategy`, which plays only while the
   taker believes it knows where the ball is; else it searches for the ball.  `conf` holds

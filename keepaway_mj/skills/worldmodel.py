@@ -15,14 +15,14 @@ import functools
 import math
 
 import numpy as np
-from numba import njit
 
 from keepaway_mj import server
+from keepaway_mj.kernels import kernel
 from keepaway_mj.skills.kicking import kick_gain
 from keepaway_mj.skills.movement import KICK
 
 
-@njit(cache=True)
+@kernel
 def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, c, pos, vel, facing,
            conf):
   """Advances every agent's beliefs (agents, objects, ...) by one cycle, in place.
@@ -61,7 +61,7 @@ def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, c, pos,
         _opponent_has_it(visible[i, 0], i + 1, first, last, conf[i], c, pos[i], vel[i])
 
 
-@njit(cache=True)
+@kernel
 def _opponent_has_it(seen, me, first, last, conf, c, pos, vel):
   """The framework's rule: the ball's velocity is believed zero while a known opponent
   (objects [first, last)) can kick it.
@@ -86,7 +86,7 @@ def _opponent_has_it(seen, me, first, last, conf, c, pos, vel):
     vel[0, 0], vel[0, 1] = 0.0, 0.0
 
 
-@njit(cache=True)
+@kernel
 def _ball(seen, seen_pos, seen_vel, kicked, me, c, pos, vel):
   """One agent's ball belief: the see, or else its prediction by the server's motion (its own
   kick, move, decay) and collision with the agent.
@@ -105,7 +105,7 @@ def _ball(seen, seen_pos, seen_vel, kicked, me, c, pos, vel):
   _own_collision(pos, vel, me, c)
 
 
-@njit(cache=True)
+@kernel
 def _own_collision(pos, vel, me, c):
   """The server's collision rule on a dead-reckoned ball that ends overlapping the agent.
 
@@ -125,7 +125,7 @@ def _own_collision(pos, vel, me, c):
   vel[0, 1] *= c.collision_bounce
 
 
-@njit(cache=True)
+@kernel
 def own_kick(me, pos, heading, row, c, kicked_out):
   """Stores the ball acceleration agent object `me`'s command `row` gives, as it believes."""
   kicked_out[0], kicked_out[1] = 0.0, 0.0

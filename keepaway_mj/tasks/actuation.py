@@ -18,23 +18,23 @@ decay (m/s); the server's stored velocity is decay · qvel · Δt.
 import math
 
 import numpy as np
-from numba import njit
 
 from keepaway_mj import server
+from keepaway_mj.kernels import kernel
 from keepaway_mj.server import clip_norm, wrap_angle
 
 NONE, DASH, TURN, KICK = 0, 1, 2, 3
 COMMANDS = ("none", "dash", "turn", "kick")
 
 
-@njit(cache=True)
+@kernel
 def _noisy(vx, vy, rand, u0, u1):
   """Adds the server's movement noise: a uniform draw in ±rand·|v| per component."""
   amplitude = rand * math.sqrt(vx * vx + vy * vy)
   return vx + (2.0 * u0 - 1.0) * amplitude, vy + (2.0 * u1 - 1.0) * amplitude
 
 
-@njit(cache=True)
+@kernel
 def _accelerate(vx, vy, ax, ay, accel_max, speed_max):
   """Clips the acceleration, adds it and, if there was one, clips the speed (server order)."""
   if ax == 0.0 and ay == 0.0:
@@ -43,7 +43,7 @@ def _accelerate(vx, vy, ax, ay, accel_max, speed_max):
   return clip_norm(vx + ax, vy + ay, speed_max)
 
 
-@njit(cache=True)
+@kernel
 def apply_commands(command, power, direction, neck_moment, qpos, qvel, xy_qpos, xy_dof,
                    heading_qpos, neck_qpos, noise, bundle):
   """Applies one cycle's commands to MuJoCo's state in place, ready for one Euler step.
@@ -106,7 +106,7 @@ def apply_commands(command, power, direction, neck_moment, qpos, qvel, xy_qpos, 
   qvel[xy_dof[0, 1]] = vy / (dt * c.ball_decay)
 
 
-@njit(cache=True)
+@kernel
 def _overlapping(qpos, xy_qpos, c):
   """Whether any ball–player or player–player pair overlaps."""
   n = xy_qpos.shape[0]
@@ -121,7 +121,7 @@ def _overlapping(qpos, xy_qpos, c):
   return False
 
 
-@njit(cache=True)
+@kernel
 def collide(qpos, qvel, xy_qpos, xy_dof, bundle):
   """The server's collisions on the moved objects, in place; returns how many objects collided.
 

@@ -1,9 +1,9 @@
 """The omniscient coach: the start of an episode and the keepaway referee (`KeepawayRef`)."""
 
 import numpy as np
-from numba import njit
 
 from keepaway_mj import params
+from keepaway_mj.kernels import kernel
 
 COACH = params.COACH
 # Unit vectors from the centre to the corners the keepers rotate through, then the takers'.
@@ -45,7 +45,7 @@ class CornerStart:
     return positions
 
 
-@njit(cache=True)
+@kernel
 def teams_in_range(positions, keepers, radius):
   """(any keeper, any taker) strictly within `radius` of the ball, from (1 + players, 2) positions."""
   keeper_near, taker_near = False, False
@@ -64,7 +64,7 @@ NOT_ENDED, OUT, TAKEN = 0, 1, 2
 END_REASONS = (None, "out", "taken")
 
 
-@njit(cache=True)
+@kernel
 def judge(positions, keepers, half, radius, taken_cycles, counter):
   """`Referee`'s call on this cycle's positions, with its taken counter in `counter[0]`;
   returns NOT_ENDED, OUT or TAKEN."""

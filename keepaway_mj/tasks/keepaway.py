@@ -16,9 +16,9 @@ import mujoco
 import numpy as np
 from dm_control.rl import control
 from dm_env import specs
-from numba import njit
 
 from keepaway_mj import field, params
+from keepaway_mj.kernels import kernel
 from keepaway_mj.registry import Registry
 from keepaway_mj.tasks import coach
 from keepaway_mj.tasks.actuation import COMMANDS
@@ -41,7 +41,7 @@ TASKS = Registry("task", {
 })
 
 
-@njit(cache=True)
+@kernel
 def _first_bad(a, low, high):
   """Index of the first entry outside [low, high] (or NaN), or −1."""
   for i in range(a.shape[0]):
@@ -55,7 +55,7 @@ _NAMED = [f"{i} ({name})" for i, name in enumerate(COMMANDS)]
 _COMMAND_NAMES = ", ".join(_NAMED[:-1]) + " or " + _NAMED[-1]      # "0 (none), ... or 3 (kick)"
 
 
-@njit(cache=True)
+@kernel
 def _all_valid(command, power, direction, neck, last_command):
   """Whether every command is 0..last_command and every other entry in [-1, 1] (so not NaN)."""
   for i in range(command.shape[0]):
@@ -65,7 +65,7 @@ def _all_valid(command, power, direction, neck, last_command):
   return True
 
 
-@njit(cache=True)
+@kernel
 def _judge(pos, heading, neck, headings, necks, keepers, half, radius, taken_cycles, counter):
   """Keeps the headings and necks for the next episode's start; returns the referee's call."""
   headings[:] = heading

@@ -13,9 +13,9 @@ import mujoco
 import numpy as np
 from dm_control.mujoco import engine
 from dm_control.rl import control
-from numba import njit
 
 from keepaway_mj import constants, params
+from keepaway_mj.kernels import kernel
 from keepaway_mj.tasks import actuation
 
 _PLAYER = re.compile(r"(keeper|taker)_\d+$")
@@ -37,7 +37,7 @@ def layout_dtype(objects: int, players: int) -> np.dtype:
       ("heading", np.float64, (players,)), ("neck", np.float64, (players,))])
 
 
-@njit(cache=True)
+@kernel
 def _read(qpos, qvel, s, cycle_s):
   """Copies positions, stored velocities (m/cycle), headings and necks into record `s`."""
   for i in range(s.xy_qpos.shape[0]):
@@ -49,13 +49,13 @@ def _read(qpos, qvel, s, cycle_s):
     s.neck[i] = qpos[s.neck_qpos[i]]
 
 
-@njit(cache=True)
+@kernel
 def _read_state(qpos, qvel, layout, cycle_s):
   """`_read` into the layout's record."""
   _read(qpos, qvel, layout[0], cycle_s)
 
 
-@njit(cache=True)
+@kernel
 def _collide(qpos, qvel, layout, bundle, warnings):
   """The server's collisions after a step, then the state read out; returns (objects that
   collided, whether any of MuJoCo's warning counters is set)."""
@@ -68,7 +68,7 @@ def _collide(qpos, qvel, layout, bundle, warnings):
   return hits, False
 
 
-@njit(cache=True)
+@kernel
 def _apply_commands(command, power, direction, neck, qpos, qvel, layout, noise, bundle):
   """`actuation.apply_commands` with the layout's index arrays."""
   s = layout[0]

@@ -26,9 +26,9 @@ import math
 
 import numpy as np
 from dm_env import specs
-from numba import njit
 
 from keepaway_mj import params
+from keepaway_mj.kernels import kernel
 
 VISION = params.VISION
 CYCLE_MS = round(params.TIMING.cycle_s * 1000)
@@ -57,14 +57,14 @@ def observation_spec(agents: int):
       (k, specs.Array(shape, dtype, name=k)) for k, (shape, dtype) in shapes.items())
 
 
-@njit(cache=True)
+@kernel
 def quantise_distance(d, log_step=VISION.dist_log_step, step=VISION.dist_step):
   """The server's distance noise: ln(d) rounded to 0.1, then d rounded to 0.1 m."""
   q = math.exp(np.rint(math.log(d + EPS) / log_step) * log_step)
   return np.rint(q / step) * step
 
 
-@njit(cache=True)
+@kernel
 def _see_kernel(cycle, sees, pos, vel, heading, neck, position, velocity, facing, last_seen,
                 visible, half_cone, visible_distance, dir_step, log_step, step):
   """Updates each seeing agent's perceptions of every other object in place."""
@@ -128,7 +128,7 @@ class _Vision:
     return observation
 
 
-@njit(cache=True)
+@kernel
 def _everyone_sees(pos, vel, heading, position, velocity, facing, visible, age):
   """Fills every agent's view with the true positions, velocities and body directions, all
   seen now."""

@@ -3,7 +3,8 @@
 import dataclasses
 
 import numpy as np
-from numba import njit
+
+from keepaway_mj.kernels import kernel
 
 _MASK = np.uint64(0xFFFFFFFFFFFFFFFF)
 
@@ -32,7 +33,7 @@ class Group:
       raise ValueError(f"a group needs at least one tiling, got {self.tilings!r}")
 
 
-@njit(cache=True)
+@kernel
 def _mix(h, v):
   """Folds the integer v into the hash h (splitmix64's finaliser)."""
   z = (h ^ np.uint64(v & 0xFFFFFFFFFFFFFFFF)) * np.uint64(0x9E3779B97F4A7C15)
@@ -41,7 +42,7 @@ def _mix(h, v):
   return z ^ (z >> np.uint64(31))
 
 
-@njit(cache=True)
+@kernel
 def tiles_into(x, variables, widths, starts, counts, tilings, memory, out):
   """Writes the active tile of every tiling of every group for state x into `out`.
 
@@ -63,13 +64,13 @@ def tiles_into(x, variables, widths, starts, counts, tilings, memory, out):
       k += 1
 
 
-@njit(cache=True)
+@kernel
 def _batch_tiles(x, variables, widths, starts, counts, tilings, memory, out):
   for i in range(x.shape[0]):
     tiles_into(x[i], variables, widths, starts, counts, tilings, memory, out[i])
 
 
-@njit(cache=True)
+@kernel
 def values(weights, tiles):
   """Σ weights[..., tile] over the active tiles: (A, M) weights give (A,) values."""
   out = np.zeros(weights.shape[0])
@@ -79,7 +80,7 @@ def values(weights, tiles):
   return out
 
 
-@njit(cache=True)
+@kernel
 def update(weights, tiles, delta):
   """Adds `delta` to weights[tile] for every active tile (repeated tiles get it twice)."""
   for k in range(tiles.shape[0]):

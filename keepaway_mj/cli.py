@@ -25,6 +25,10 @@ import inspect
 import sys
 import typing
 
+from tqdm import tqdm
+
+from keepaway_mj import kernels
+
 from keepaway_mj.configs import option
 from keepaway_mj.decisions.policies import POLICIES
 from keepaway_mj.experiments import benchmarks, demo, figure7, learning, replay, runs, sweep
@@ -39,20 +43,60 @@ EXPERIMENTS = Registry("experiment")
 DEFAULT_EXPERIMENT = "figure7"      # what the command line runs without a subcommand
 
 
-def hours_bar(total: float, digits: int, **kwargs):
+class Bar(tqdm):
+  """A tqdm progress bar whose time is play alone.
+
+  On a cold cache the kernels compile at the first cycle and say so themselves (through the
+  bar, so their lines do not break it): the bar shows from its first progress on, and the
+  time spent compiling or loading kernels is left out of its elapsed time, rate and time left.
+  """
+
+  def __init__(self, **kwargs):
+    self.hidden = True          # until the first progress
+    super().__init__(**kwargs)
+    self.compile_s = kernels.compile_seconds()
+    kernels.report_to(lambda line: self.write(line, file=sys.stderr))
+
+  def _leave_out_compiling(self):
+    spent = kernels.compile_seconds() - self.compile_s
+    if spent:
+      self.compile_s += spent
+      self.start_t += spent
+      self.last_print_t += spent
+
+  def update(self, n=1):
+    self._leave_out_compiling()
+    if n:
+      self.hidden = False
+    return super().update(n)
+
+  def display(self, *args, **kwargs):
+    if self.hidden:
+      return None
+    self._leave_out_compiling()
+    return super().display(*args, **kwargs)
+
+  def clear(self, *args, **kwargs):
+    return None if self.hidden else super().clear(*args, **kwargs)
+
+  def close(self):
+    kernels.report_to(None)
+    super().close()
+
+
+class HoursBar(Bar):
   """A progress bar in simulated hours.
 
   A run's last episode ends past its total, so updates stop at the total (tqdm would
   otherwise warn and show a negative time left).
   """
-  from tqdm import tqdm
 
-  class HoursBar(tqdm):
-    def update(self, n=1):
-      return super().update(max(0.0, min(n, self.total - self.n)))
+  def __init__(self, total: float, digits: int, **kwargs):
+    super().__init__(total=total, unit="sim h", bar_format="{l_bar}{bar}| {n:.%df}/{total:.%df} "
+                     "sim h [{elapsed}<{remaining}{postfix}]" % (digits, digits), **kwargs)
 
-  return HoursBar(total=total, unit="sim h", bar_format="{l_bar}{bar}| {n:.%df}/{total:.%df} sim h "
-                  "[{elapsed}<{remaining}{postfix}]" % (digits, digits), **kwargs)
+  def update(self, n=1):
+    return super().update(max(0.0, min(n, self.total - self.n)))
 
 
 def rerun_recording(path, name: str):
@@ -87,8 +131,7 @@ def run_demo(config: demo.DemoConfig) -> None:
 
 @EXPERIMENTS.add("benchmarks", label="evaluate every benchmark policy")
 def run_benchmarks(config: benchmarks.BenchmarksConfig) -> None:
-  from tqdm import tqdm
-  with tqdm(total=config.episodes * len(POLICIES), unit="episode") as bar:
+  with Bar(total=config.episodes * len(POLICIES), unit="episode") as bar:
     results = benchmarks.run(config, progress=bar)
   print(benchmarks.table(results))
   print(f"wrote {config.out}/benchmarks.json and {config.out}/histograms.png")
@@ -98,7 +141,7 @@ def run_benchmarks(config: benchmarks.BenchmarksConfig) -> None:
                  "benchmarks")
 def run_figure7(config: figure7.Figure7Config) -> None:
   runs = len(figure7.RUNS) * config.seeds
-  with hours_bar(config.hours * runs, 1, desc=f"learning ({runs} runs)") as bar, \
+  with HoursBar(config.hours * runs, 1, desc=f"learning ({runs} runs)") as bar, \
       _resumable(config):
     result = figure7.run(config, progress=bar)
   print(figure7.table(result))
@@ -108,7 +151,7 @@ def run_figure7(config: figure7.Figure7Config) -> None:
 @EXPERIMENTS.add("sweep", label="learning runs over a grid of learn settings x seeds")
 def run_sweep(config: sweep.SweepConfig) -> None:
   runs = len(sweep.grid_settings(config.grid)) * config.seeds
-  with hours_bar(config.hours * runs, 1, desc=f"learning ({runs} runs)") as bar, \
+  with HoursBar(config.hours * runs, 1, desc=f"learning ({runs} runs)") as bar, \
       _resumable(config):
     result = sweep.run(config, progress=bar)
   print(sweep.table(result))
@@ -158,7 +201,7 @@ def run_learn(command: LearnCommand) -> None:
     out, config = command.out, command.learn_config()
   with runs.stopping_on_signals() as stop, \
       rerun_recording(command.rerun, f"learn-{config.seed}") as rec, \
-      hours_bar(config.hours, 2) as bar:
+      HoursBar(config.hours, 2) as bar:
     views = learning.rerun_views(rec, config, command.rerun_every) if rec else []
     result = learning.run(config, out, resume=bool(command.resume), progress=bar,
                           recorders=views, stop=stop)
@@ -169,9 +212,8 @@ def run_learn(command: LearnCommand) -> None:
 
 @EXPERIMENTS.add("evaluate", label="greedy play of a saved policy")
 def run_evaluate(config: learning.EvaluateConfig) -> None:
-  from tqdm import tqdm
   with rerun_recording(config.rerun, f"evaluate-{config.seed}") as rec, \
-      tqdm(total=config.episodes, unit="episode") as bar:
+      Bar(total=config.episodes, unit="episode") as bar:
     views = learning.rerun_views(rec, learning.config_from_checkpoint(learning.load_checkpoint(
         f"{config.checkpoint}/checkpoint.npz")), config.rerun_every, curve=False) if rec else []
     result = learning.evaluate(config.checkpoint, config.episodes, config.seed, config.out, bar,
@@ -182,8 +224,7 @@ def run_evaluate(config: learning.EvaluateConfig) -> None:
 
 @EXPERIMENTS.add("policy-eval", label="Section 5: learn V of the hand-coded policy, MC vs TD(0)")
 def run_policy_eval(config: pe.EvalConfig) -> None:
-  from tqdm import tqdm
-  with tqdm(total=config.decision_steps, unit="step", unit_scale=True,
+  with Bar(total=config.decision_steps, unit="step", unit_scale=True,
             desc="recording decision steps") as bar:
     s = pe.run(config, progress=bar)
   print(f"std of (estimate − return) on {s['test_steps']} test steps: constant "

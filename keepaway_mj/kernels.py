@@ -1,13 +1,17 @@
 """The `@kernel` decorator: numba's `njit`, with an on-disk cache that cannot go stale or crash.
 
 numba keys its own cache on each kernel's file alone, so a kernel that calls one in another
-file keeps the old callee after an edit, and processes that compile at once can leave an
-index naming another process's machine code, after which every load crashes (numba issue
-#4807).  Here every kernel of the package is cached in one folder keyed on a hash of every
-source a kernel can depend on (`sources`), of numba's, llvmlite's, numpy's and Python's
-versions and of the CPU: any edit gives a new, empty folder.  Each load and compile of that
-folder happens under one inter-process lock, and numba writes each file whole (a temporary
-file, then a rename), so no process ever reads a cache another is still writing.
+file keeps the old callee after an edit.  And it names a kernel's machine code by a count
+that starts at 1 in every process: two processes that compile one kernel for different
+record types (a 3v2 and a 5v4 team) give both the same symbol, and a later process that
+loads both runs one's code for the other's call and crashes (signal 11).
+
+Here every kernel of the package is cached in one folder keyed on a hash of every source a
+kernel can depend on (`sources`), of numba's, llvmlite's, numpy's and Python's versions and
+of the CPU: any edit gives a new, empty folder.  The count starts at random in each process
+(`_new_names`).  Each load and compile of the folder happens under one inter-process lock, so
+no two processes write its index at once, and numba writes each file whole (a temporary file,
+then a rename), so no process reads a file another is still writing.
 
 The folder is `<root>/<key>`, where root is `$NUMBA_CACHE_DIR/keepaway-mj` if that is set,
 else `$KEEPAWAY_MJ_CACHE_DIR/kernels`, else `~/.cache/keepaway-mj/kernels` (`$XDG_CACHE_HOME`).  A key's
@@ -18,6 +22,7 @@ first compile says so on stderr, with its progress (`KEEPAWAY_MJ_QUIET=1` silenc
 import contextlib
 import functools
 import hashlib
+import itertools
 import os
 import pathlib
 import re
@@ -31,7 +36,7 @@ import llvmlite
 import llvmlite.binding
 import numba
 import numpy as np
-from numba.core import caching
+from numba.core import bytecode, caching
 from numba.core.registry import CPUDispatcher
 
 try:
@@ -70,10 +75,11 @@ def _imports(path: pathlib.Path) -> set[pathlib.Path]:
       continue
     if dots:        # relative: up from this file's package
       module = ".".join(package[:len(package) - len(dots) + 1] + ([module] if module else []))
-    found.update(_module_files(module))
-    for name in names.strip("()").replace("\n", " ").split(","):
-      if name.split():      # `from keepaway_mj import params` names a module
-        found.update(_module_files(f"{module}.{name.split()[0]}"))
+    names = [n.split()[0] for n in names.strip("()").replace("\n", " ").split(",") if n.split()]
+    submodules = [f for n in names for f in _module_files(f"{module}.{n}")]
+    found.update(submodules)
+    if len(submodules) < len(names):      # some names are the module's own globals
+      found.update(_module_files(module))
   return found
 
 
@@ -217,31 +223,41 @@ class _Progress:
 
   def __init__(self):
     self.compiled, self.started, self.shown = 0, None, 0.0
-    self.stream = sys.stderr
+    self.write = None       # a function of one line (tqdm.write, say) instead of stderr
+
+  def _quiet(self) -> bool:
+    return bool(os.environ.get("KEEPAWAY_MJ_QUIET"))
 
   def say(self, text: str) -> None:
-    if not os.environ.get("KEEPAWAY_MJ_QUIET"):
-      print(f"keepaway-mj: {text}", file=self.stream, flush=True)
+    if self._quiet():
+      return
+    if self.write is not None:
+      self.write(f"keepaway-mj: {text}")
+    else:
+      print(f"keepaway-mj: {text}", file=sys.stderr, flush=True)
 
   def compiling(self, py_func) -> None:
     """A kernel is not in the cache: numba compiles it now."""
     now = time.perf_counter()
     if self.started is None:
       self.started = now
-      self.say(f"compiling the numba kernels, once for this version of the code (about a "
-               f"minute of CPU); later runs load them from {folder()}")
+      self.say("compiling the numba kernels, once for this version of the code (about a minute "
+               f"of CPU); later runs load them from {folder()}")
     self.compiled += 1
-    tty = self.stream.isatty()
-    if not os.environ.get("KEEPAWAY_MJ_QUIET") and (tty or now - self.shown >= REPORT_EVERY_S):
-      line = f"  compiling kernel {self.compiled} ({py_func.__name__}), {now - self.started:.0f} s"
-      print("\r" + line.ljust(72) if tty else line, end="" if tty else "\n", file=self.stream,
-            flush=True)
+    if self._quiet():
+      return
+    line = f"  compiling kernel {self.compiled} ({py_func.__name__}), {now - self.started:.0f} s"
+    if self.write is None and sys.stderr.isatty():      # one line, rewritten
+      print("\r" + line.ljust(72), end="", file=sys.stderr, flush=True)
+      self.shown = now
+    elif now - self.shown >= REPORT_EVERY_S:
+      self.say(line.strip())
       self.shown = now
 
   def finished(self) -> None:
     """The outermost compile is over: ends a progress line left open on a terminal."""
-    if self.started is not None and self.shown and self.stream.isatty():
-      print(file=self.stream, flush=True)
+    if self.shown and self.write is None and sys.stderr.isatty() and not self._quiet():
+      print(file=sys.stderr, flush=True)
       self.shown = 0.0
 
 
@@ -249,9 +265,29 @@ _lock = _Lock()
 _progress = _Progress()
 
 
+def _new_names() -> None:
+  """Starts numba's count of compiled functions, which names their machine code, at random.
+
+  From 1 in every process, two processes' first compiles of one kernel for different record
+  types (a 3v2 and a 5v4 team's) get the same symbol; loaded from the cache into one process,
+  the second resolves to the first's code, and the process crashes in it.
+  """
+  bytecode.FunctionIdentity._unique_ids = itertools.count(int.from_bytes(os.urandom(6), "big"))
+
+
+_new_names()
+os.register_at_fork(after_in_child=_new_names)
+
+
 def compile_seconds() -> float:
   """Seconds this process has spent compiling or loading kernels (waiting for the lock too)."""
   return _lock.seconds
+
+
+def report_to(write) -> None:
+  """Sends the compile messages to `write` (a function of one line; None: stderr), so they
+  do not break a progress bar."""
+  _progress.write = write
 
 
 def compiled() -> int:

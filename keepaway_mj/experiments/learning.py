@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from keepaway_mj import atomic, params, seeding, tasks
+from keepaway_mj import atomic, kernels, params, seeding, tasks
 from keepaway_mj.configs import Config, TaskConfig, option, seed_option
 from keepaway_mj.experiments.benchmarks import summarize
 from keepaway_mj.experiments import runs
@@ -261,10 +261,13 @@ def plot_average(ax, curve_rows, window: int, label) -> None:
   ax.set_ylabel(f"episode length (s), mean of {w} episodes")
 
 
-def summary(config, curve_rows, learner, wall_s, cycles_per_s) -> dict:
+def summary(config, curve_rows, learner, wall_s, cycles_per_s, compile_s) -> dict:
+  """summary.json: `cycles_per_s` (and the real-time factor) count play alone; `compile_s`
+  is the time this session spent compiling or loading the kernels."""
   durations = np.array([r[2] for r in curve_rows])
   counts = learner.action_counts
   return {"sim_hours": curve_rows[-1][1] if curve_rows else 0.0, "wall_s": round(wall_s, 2),
+          "compile_s": round(compile_s, 2),
           "episodes": len(curve_rows), "final_mean_s": float(durations[-config.window:].mean()),
           "first_500_mean_s": float(durations[:500].mean()),
           "cycles_per_s": round(cycles_per_s), "real_time_factor": round(cycles_per_s / 10),
@@ -359,7 +362,7 @@ def _run(config, out, resume, progress, interrupt_after, checkpoint_every_episod
   atomic.write_json(out / "config.json", dataclasses.asdict(config))
   runner.recorders.append(curve)
   target = round(config.hours * CYCLES_PER_HOUR)
-  start = time.perf_counter()
+  start, compile_before = time.perf_counter(), kernels.compile_seconds()
   last_save, cycles_at_start, episodes_here = start, runner.total_cycles, 0
 
   def checkpoint():
@@ -389,11 +392,13 @@ def _run(config, out, resume, progress, interrupt_after, checkpoint_every_episod
       raise KeyboardInterrupt(f"interrupted after {episodes_here} episodes (test)")
   checkpoint()
   wall = wall_before + time.perf_counter() - start
+  compile_s = kernels.compile_seconds() - compile_before
   if runner.total_cycles > cycles_at_start:
-    rate = (runner.total_cycles - cycles_at_start) / max(time.perf_counter() - start, 1e-9)
+    play_s = time.perf_counter() - start - compile_s
+    rate = (runner.total_cycles - cycles_at_start) / max(play_s, 1e-9)
   else:     # resumed when already finished: keep the speed it was measured at
     rate = previous_rate(out, runner.total_cycles, wall_before)
-  result = summary(config, curve.rows, learner, wall, rate)
+  result = summary(config, curve.rows, learner, wall, rate, compile_s)
   atomic.write_json(out / "summary.json", result)
   plot_curve(curve.rows, out / "learning_curve.png", config.window,
              f"{config.learner}-learning, α={config.alpha:g}, ε={config.epsilon:g}, "

@@ -275,8 +275,7 @@ def run(config: RunsConfig, settings: dict | None = None, policies=("hand",), pr
     todo = [(key, job) for key, job in jobs.items() if key not in done]
     lost = []
     if todo:
-      # On a cold cache the rehearsal compiles for half a minute; say so beside the bar.
-      _note(progress, "rehearsing each kind of job first (compiling, on a cold cache)")
+      _note(progress, "rehearsing each kind of job first")
       _rehearse(todo)
       _note(progress, "")
       engine = engine or ENGINES[config.engine](root, config.workers, config.address)
@@ -297,12 +296,9 @@ def _rehearse(todo) -> list:
   """Plays a moment of each kind of job in `todo` here, before any worker starts; returns the
   kinds it played.
 
-  numba's cache on disk is not safe for processes that compile at the same time (numba issue
-  #4807): two workers compiling different specialisations of one kernel (a 4v3 and a 5v4
-  team, say) can leave an index that points at the other's machine code, and every later load
-  of that kernel crashes its process.  We met it in a games sweep on a cold cache: every retry
-  of the 5v4 benchmark died.  Compiled here first, one kind after another, the workers only
-  read the cache.  With the cache warm this costs about a second per kind.
+  On a cold cache the kernels compile here, once, where their messages show beside the bar,
+  rather than in every worker at once (each waiting for the cache's lock, `kernels`); the
+  workers then only load them.  With the cache warm this costs about a second per kind.
   """
   kinds = {}
   for _, job in todo:
@@ -339,7 +335,9 @@ def summarize(config: RunsConfig, settings: dict, policies, jobs: dict, lost=(),
                    "final_mean_s": r["final_mean_s"], "greedy_mean_s": g["mean_s"],
                    "greedy_ci95_s": g["ci95_s"], "hand_mean_s": hand,
                    "final_over_hand": r["final_mean_s"] / hand,
-                   "hold_fraction": r["hold_fraction"], "cycles_per_s": r["cycles_per_s"]})
+                   "hold_fraction": r["hold_fraction"], "cycles_per_s": r["cycles_per_s"],
+                   # runs finished before keepaway-mj reported it have none
+                   "compile_s": r.get("compile_s", math.nan)})
     seeds += runs
     rows.append(_row(name, s, runs, jobs[f"{name}/seed_0"].config))
   result = {"config": dataclasses.asdict(config), "settings": settings,
@@ -411,11 +409,12 @@ def _aligned(header: dict, rows) -> list:
 def seeds_table(result: dict) -> str:
   """A plain-text table of every run: one line per setting and seed."""
   header = {"setting": 28, "seed": 4, "episodes": 8, "first 500": 9, "final": 7, "greedy": 15,
-            "hand": 6, "x hand": 6, "hold": 5}
+            "hand": 6, "x hand": 6, "hold": 5, "cycles/s": 8, "compile s": 9}
   return "\n".join(_aligned(header, (
       [r["setting"], f"{r['seed_index']:d}", f"{r['episodes']:d}", f"{r['first_500_mean_s']:.2f}",
        f"{r['final_mean_s']:.2f}", f"{r['greedy_mean_s']:7.2f} ± {r['greedy_ci95_s']:5.2f}",
-       f"{r['hand_mean_s']:.2f}", f"{r['final_over_hand']:.2f}", f"{r['hold_fraction']:.0%}"]
+       f"{r['hand_mean_s']:.2f}", f"{r['final_over_hand']:.2f}", f"{r['hold_fraction']:.0%}",
+       f"{r['cycles_per_s']:,.0f}", f"{r['compile_s']:.1f}"]
       for r in result["seeds"])))
 
 

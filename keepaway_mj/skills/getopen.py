@@ -9,7 +9,6 @@ The player runs there with moveToPos and, once within 1.5 m, turns to face the b
 
 import math
 
-
 from keepaway_mj.kernels import kernel
 from keepaway_mj.skills.movement import move_to, turn_toward
 

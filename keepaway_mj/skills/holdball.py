@@ -15,7 +15,6 @@ goal, (±52.5, 0) in the team's frame, instead of kicking.
 
 import math
 
-
 from keepaway_mj.kernels import kernel
 from keepaway_mj.server import wrap_angle
 from keepaway_mj.skills.kicking import kick_close_to_body

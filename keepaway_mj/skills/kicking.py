@@ -2,7 +2,6 @@
 
 import math
 
-
 from keepaway_mj import server
 from keepaway_mj.kernels import kernel
 from keepaway_mj.skills.movement import KICK

@@ -10,7 +10,6 @@ show it the takers behind its back.
 
 import math
 
-
 from keepaway_mj.kernels import kernel
 from keepaway_mj.server import wrap_angle
 from keepaway_mj.skills.movement import TURN, turn_effect

@@ -6,7 +6,6 @@ functions fill the first three, `look.neck_toward` the fourth.
 
 import math
 
-
 from keepaway_mj.kernels import kernel
 from keepaway_mj.server import wrap_angle
 

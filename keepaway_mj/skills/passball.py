@@ -12,7 +12,6 @@ continue the pass while the ball stays kickable; they are not new decisions.
 
 import math
 
-
 from keepaway_mj.kernels import kernel
 from keepaway_mj.skills.kicking import freeze_ball, kick_close_to_body, kick_gain, kick_to_velocity
 

@@ -18,7 +18,6 @@ takers_strategy=name)` and the command line's `--takers-strategy` then offer it.
 
 import math
 
-
 from keepaway_mj.kernels import kernel
 from keepaway_mj.registry import Registry
 from keepaway_mj.skills import FACE_BALL, FIND_BALL, GOTOBALL, HOLD, MARK

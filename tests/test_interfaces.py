@@ -213,3 +213,35 @@ def test_replay_refuses_a_bad_video_name(tmp_path, name, word):
   with pytest.raises(ValueError, match=word):
     replay.record(replay.ReplayConfig(rerun=str(tmp_path / "r.rrd"), video=str(tmp_path / name)))
   assert not (tmp_path / "r.rrd").exists()
+
+
+def headless_env(**extra) -> dict:
+  """This process's environment as a headless machine's, with no MUJOCO_GL chosen."""
+  drop = ("MUJOCO_GL", "PYOPENGL_PLATFORM", "DISPLAY", "WAYLAND_DISPLAY")
+  return {**{k: v for k, v in os.environ.items() if k not in drop}, "PYTHONPATH": str(ROOT),
+          **extra}
+
+
+def test_check_env_passes_headless_with_no_mujoco_gl_set(tmp_path):
+  from keepaway_mj import headless
+  backend = headless.backend()
+  if backend == "disable":
+    pytest.skip("neither EGL nor OSMesa loads on this machine")
+  code = ("import os, gymnasium, keepaway_mj\n"
+          "from gymnasium.utils.env_checker import check_env\n"
+          "check_env(gymnasium.make('keepaway_mj/Keepaway-v0'))     # renders every declared mode\n"
+          "print(os.environ['MUJOCO_GL'])\n")
+  run = subprocess.run([sys.executable, "-c", code], env=headless_env(), cwd=tmp_path,
+                       capture_output=True, text=True, timeout=600)
+  assert run.returncode == 0, run.stderr[-3000:]
+  assert run.stdout.split()[-1] == backend
+
+
+@pytest.mark.parametrize("given,chosen", [({"MUJOCO_GL": "osmesa"}, "osmesa"),
+                                          ({"DISPLAY": ":0"}, None)])
+def test_a_display_or_a_chosen_backend_is_left_alone(tmp_path, given, chosen):
+  code = "import os, keepaway_mj; print(os.environ.get('MUJOCO_GL'))"
+  run = subprocess.run([sys.executable, "-c", code], env=headless_env(**given), cwd=tmp_path,
+                       capture_output=True, text=True, timeout=120)
+  assert run.returncode == 0, run.stderr[-3000:]
+  assert run.stdout.split()[-1] == str(chosen)

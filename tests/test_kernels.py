@@ -126,16 +126,72 @@ for game in sys.argv[1:]:
 
 
 def test_first_runs_at_once_then_two_games_in_one_process(tmp_path):
-  """Four cold processes of different K v T compile at once (numba's own cache could leave an
-  index naming another process's code, and a later 3v2-then-5v4 process died in physics)."""
+  """Four cold processes of different K v T at once, one of them the command line's benchmarks
+  (numba's own cache could leave two kernels under one name, and a later 3v2-then-5v4 process
+  died in physics); each says what it is doing, and none compiles later."""
   src, cache = copy_package(tmp_path), tmp_path / "cache"
-  env = child_env(src, cache)
-  games = ["3v2", "4v3", "5v4", "4v2"]
-  procs = [subprocess.Popen([sys.executable, "-c", GAME, game], env=env, cwd=src,
-                            stderr=subprocess.PIPE, text=True) for game in games]
-  for game, proc in zip(games, procs):
-    _, err = proc.communicate(timeout=1800)
-    assert proc.returncode == 0, f"{game}: exit {proc.returncode}\n{err[-3000:]}"
+  env = {k: v for k, v in child_env(src, cache).items() if k != "KEEPAWAY_MJ_QUIET"}
+  cli = ("from keepaway_mj import cli; raise SystemExit(cli.main(['benchmarks', '--episodes', "
+         f"'1', '--out', {str(tmp_path / 'bench')!r}]))")
+  commands = {"3v2 benchmarks": ["-c", cli], **{game: ["-c", GAME, game] for game in
+                                                 ("4v3", "5v4", "4v2")}}
+  procs = {name: subprocess.Popen([sys.executable, *args], env=env, cwd=src,
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+           for name, args in commands.items()}
+  said = {}
+  for name, proc in procs.items():
+    _, said[name] = proc.communicate(timeout=1800)
+    assert proc.returncode == 0, f"{name}: exit {proc.returncode}\n{said[name][-3000:]}"
+  assert (tmp_path / "bench" / "benchmarks.json").is_file()
+  assert any("compiling the numba kernels, once for this version" in s for s in said.values())
+  assert any("compiling kernel" in s for s in said.values())
   run = subprocess.run([sys.executable, "-c", GAME, "3v2", "5v4"], env=env, cwd=src,
                        capture_output=True, text=True, timeout=900)
   assert run.returncode == 0, f"exit {run.returncode}\n{run.stderr[-3000:]}"
+  assert "compiling" not in run.stderr
+
+
+def test_a_damaged_cache_entry_is_compiled_again(tmp_path):
+  src, cache = copy_package(tmp_path), tmp_path / "cache"
+  gain, _ = run_child(src, cache, KICK_GAIN).split()
+  entries = list(cache.rglob("*.nbc"))
+  assert entries
+  for path in entries:          # as a full disk or a kill might leave them
+    path.write_bytes(path.read_bytes()[:40])
+  again, compiled = run_child(src, cache, KICK_GAIN).split()
+  assert again == gain and int(compiled) > 0
+
+
+def test_prune_removes_only_old_keys_folders(tmp_path):
+  old, recent, other = "0123456789abcdef", "fedcba9876543210", "rcss"
+  for name in (old, recent, other, kernels.key()):
+    (tmp_path / name).mkdir()
+  month_ago = time.time() - 30 * 86400
+  for name in (old, other):
+    os.utime(tmp_path / name, (month_ago, month_ago))
+  removed = kernels.prune(tmp_path, keep=tmp_path / kernels.key())
+  assert removed == [tmp_path / old]
+  assert sorted(p.name for p in tmp_path.iterdir() if p.is_dir()) == sorted(
+      [recent, other, kernels.key()])
+
+
+def test_the_cache_root_follows_the_environment(monkeypatch, tmp_path):
+  monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+  monkeypatch.setenv("KEEPAWAY_MJ_CACHE_DIR", str(tmp_path))
+  assert kernels.root() == tmp_path / "kernels"
+  monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "numba"))       # numba's own wins
+  assert kernels.root() == tmp_path / "numba" / "keepaway-mj"
+  monkeypatch.delenv("NUMBA_CACHE_DIR")
+  monkeypatch.delenv("KEEPAWAY_MJ_CACHE_DIR")
+  monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+  assert kernels.root() == tmp_path / "xdg" / "keepaway-mj" / "kernels"
+
+
+def test_every_kernel_file_and_what_it_imports_is_in_the_key():
+  names = {p.relative_to(PACKAGE).as_posix() for p in kernels.sources()}
+  kernel_files = {p.relative_to(PACKAGE).as_posix() for p in PACKAGE.rglob("*.py")
+                  if kernels.MARK in p.read_text()}
+  assert kernel_files <= names
+  # params' numbers and the skills' command codes reach the kernels through imports
+  assert {"params.py", "constants.py", "skills/__init__.py", "tilecoding/tiles.py"} <= names
+  assert not any(n.startswith(("experiments/", "adapters/", "views/")) for n in names)

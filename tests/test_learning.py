@@ -269,3 +269,27 @@ def test_hours_bar_stops_at_its_total():
       bar.update(0.7)
       bar.update(0.7)
       assert bar.n == pytest.approx(1.0)
+
+
+def test_compile_time_is_reported_apart_from_play(tmp_path, monkeypatch):
+  """summary.json's speed counts play alone: time in the kernels' cache (here a stand-in of
+  2 s held in its lock during the first episode, as a cold compile is) goes to compile_s."""
+  import time
+  from keepaway_mj import kernels
+  from keepaway_mj.experiments.runner import Runner
+  play_episode, seen = Runner.run_episode, []
+
+  def compiling_first(self):
+    if not seen:
+      seen.append(True)
+      with kernels._lock.held():
+        time.sleep(2.0)
+    return play_episode(self)
+
+  monkeypatch.setattr(Runner, "run_episode", compiling_first)
+  result = learning.run(learning.LearnConfig(hours=0.02, seed=1), tmp_path)
+  assert result["compile_s"] >= 2.0
+  cycles = round(result["sim_hours"] * learning.CYCLES_PER_HOUR)
+  assert result["cycles_per_s"] == pytest.approx(cycles / (result["wall_s"] - result["compile_s"]),
+                                                 rel=0.05)
+  assert result["real_time_factor"] == round(result["cycles_per_s"] / 10)

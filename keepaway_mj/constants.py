@@ -1,9 +1,7 @@
 """The one bundle of numbers the numba kernels take, built from `params` for a region size.
 
-The task's command and collision kernels and the skills all read this one bundle
-(numba's on-disk cache is keyed on each kernel's file alone, so a params global baked
-into a kernel would outlive an edit of params.py; passing the numbers in avoids
-that).  Units: m, m/cycle, m/cycle², radians.
+The task's command and collision kernels and the skills all read this one bundle, so one
+compiled kernel serves every region size.  Units: m, m/cycle, m/cycle², radians.
 
 `make` returns a one-element structured array: numba unboxes it in about 0.3 µs,
 against about 4 µs for a NamedTuple of this size, and the kernels run every cycle; every

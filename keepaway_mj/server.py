@@ -1,7 +1,6 @@
 """The soccer server's formulas as small numba functions, shared by the task and the skills.
 
-The numbers live in `params`; these take them as arguments (numba's on-disk cache
-is keyed on this file alone, so a baked-in global would outlive an edit of params).
+The numbers live in `params`; these take them as arguments, as every kernel does.
 """
 
 import math

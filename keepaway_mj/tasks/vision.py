@@ -33,8 +33,7 @@ from keepaway_mj.kernels import kernel
 VISION = params.VISION
 CYCLE_MS = round(params.TIMING.cycle_s * 1000)
 EPS = 1e-10            # the server's guard before log(d)
-# Kernels take params' numbers as arguments: numba's on-disk cache is keyed on this
-# file alone, so a global baked in would survive an edit of params.py.
+# Kernels take params' numbers as arguments (the `constants` bundle), as every kernel does.
 HALF_CONE = math.radians(VISION.cone_deg / 2)
 DIR_STEP = math.radians(VISION.dir_step_deg)
 

@@ -13,6 +13,7 @@ Contacts are disabled: the task applies the server's collision rule itself, and 
 geoms are for display and `mujoco.viewer`.
 """
 
+import numbers
 import pathlib
 
 from keepaway_mj import params
@@ -37,11 +38,9 @@ def check_size(keepers, takers, region) -> None:
     raise ValueError(f"keepers must be an integer in [2, {MAX_KEEPERS}], got {keepers!r}")
   if not _is_count(takers) or not 1 <= takers <= MAX_TAKERS:
     raise ValueError(f"takers must be an integer in [1, {MAX_TAKERS}], got {takers!r}")
-  try:
-    ok = not isinstance(region, bool) and MIN_REGION <= float(region) <= MAX_REGION
-  except (TypeError, ValueError):
-    ok = False
-  if not ok:
+  # A number, not text that float() would read ("20", b"20"): keepers="3" is refused too.
+  if (isinstance(region, bool) or not isinstance(region, numbers.Real)
+      or not MIN_REGION <= region <= MAX_REGION):
     raise ValueError(f"region must be a side length in metres in [{MIN_REGION:g}, "
                      f"{MAX_REGION:g}], got {region!r}")
 

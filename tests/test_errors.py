@@ -25,6 +25,9 @@ from keepaway_mj import tasks
     ("keepaway_3v2", {"takers": 12}, "takers"),
     ("keepaway_3v2", {"region": -3}, "region"),
     ("keepaway_3v2", {"region": float("nan")}, "region"),
+    ("keepaway_3v2", {"region": "20"}, "region"),
+    ("keepaway_3v2", {"region": b"20"}, "region"),
+    ("keepaway_3v2", {"keepers": "3"}, "keepers"),
     ("keepaway_3v2", {"vision": "x-ray"}, "vision"),
     ("keepaway_3v2", {"vision": ["full"]}, "vision"),
     ("keepaway_3v2", {"noise": "yes"}, "noise"),
@@ -134,6 +137,13 @@ BAD_ACTIONS = [
     (with_("power", np.zeros(5, complex)), r"action\['power'\] must hold real numbers"),
     (with_("power", np.array(["0.5"] * 5)), r"action\['power'\] must hold real numbers"),
     (with_("direction", ["a"] * 5), r"action\['direction'\] must hold real numbers"),
+    (with_("power", np.ma.masked_array(np.zeros(5), mask=[0, 1, 0, 0, 0])),
+     r"action\['power'\] is a masked array"),
+    (with_("command", np.ma.masked_array(np.zeros(5, np.int64))),
+     r"action\['command'\] is a masked array"),
+    # The value as given, not as it wraps in int64 (-9223372036854775808).
+    (one("command", 2, 2**63, np.uint64), r"action\['command'\]\[2\] \(keeper_2\) must be .*, "
+     r"got 9223372036854775808$"),
 ]
 
 
@@ -175,6 +185,47 @@ def test_integer_and_float32_values_are_accepted():
             "power": np.array([1, -1, 0, 0, 1], np.int64),
             "direction": np.full(5, 0.5, np.float32), "neck": [0.0, 0.1, -0.1, 1.0, -1.0]}
   assert env.step(action).mid()
+
+
+def odd_layouts(action):
+  """`action` as read-only, strided, and 32-bit arrays: valid, but not the kernels' types."""
+  read_only = {k: v.copy() for k, v in action.items()}
+  for v in read_only.values():
+    v.setflags(write=False)
+  strided = {k: np.repeat(v, 2)[::2] for k, v in action.items()}
+  narrow = {k: v.astype(np.int32 if k == "command" else np.float32) for k, v in action.items()}
+  unaligned = {}
+  for k, v in action.items():      # the same values at an odd byte offset
+    buffer = np.zeros(v.nbytes + 1, np.uint8)
+    unaligned[k] = np.frombuffer(buffer[1:].data, v.dtype)
+    unaligned[k][:] = v
+  big_endian = {k: v.astype(v.dtype.newbyteorder(">")) for k, v in action.items()}
+  return {"read-only": read_only, "strided": strided, "32-bit": narrow, "unaligned": unaligned,
+          "big-endian": big_endian}
+
+
+def test_valid_actions_of_other_layouts_compile_nothing_and_play_the_same():
+  from keepaway_mj.tasks import keepaway, physics
+  kernels = [keepaway._all_valid, keepaway._first_bad, physics._apply_commands]
+  # Values that float32 holds exactly, so every layout is the same action.
+  action = {"command": np.array([1, 2, 3, 0, 1]), "power": np.array([1.0, -0.5, 0.25, 0.0, 0.75]),
+            "direction": np.array([0.5, -0.25, 0.125, 0.0, -1.0]),
+            "neck": np.array([0.0, 0.5, -0.5, 0.25, -0.125])}
+
+  def played(a):
+    env = tasks.load(seed=3)
+    env.reset()
+    env.step(idle(env))
+    signatures = [len(k.signatures) for k in kernels]
+    step = env.step(a)
+    assert [len(k.signatures) for k in kernels] == signatures      # nothing compiled
+    return env.physics.get_state().copy(), step.observation["position"].copy()
+
+  state, seen = played(action)
+  for name, odd in odd_layouts(action).items():
+    odd_state, odd_seen = played(odd)
+    np.testing.assert_array_equal(odd_state, state, err_msg=name)
+    np.testing.assert_array_equal(odd_seen, seen, err_msg=name)
 
 
 def test_a_bad_action_on_a_fresh_environment_is_also_rejected():

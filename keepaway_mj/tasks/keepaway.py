@@ -136,17 +136,21 @@ class Keepaway(control.Task):
   def parse_action(self, action):
     """Returns the checked (command, power, direction, neck) arrays, or raises ValueError.
 
-    The error names the player and the field; nothing is changed before the check.
+    The arrays are contiguous, writable int64 and float64, whatever the caller gave
+    (read-only, strided, int32, float32): the kernels then never meet a new array type,
+    so numba never compiles during play.  The error names the player and the field;
+    nothing is changed before the check.
     """
     if type(action) is dict and len(action) == 4:
-      # The usual case, checked in one kernel call: exact dtypes and shapes, all in range.
+      # The usual case, checked in one kernel call: exact types and shapes, all in range.
       # Anything else, valid or not, takes the full check below, which names the fault.
       c, p = action.get("command"), action.get("power")
       d, n = action.get("direction"), action.get("neck")
       if (type(c) is np.ndarray and type(p) is np.ndarray and type(d) is np.ndarray
           and type(n) is np.ndarray and c.dtype is _INT and p.dtype is _FLOAT
           and d.dtype is _FLOAT and n.dtype is _FLOAT and c.shape == p.shape == d.shape
-          == n.shape == (self.players,) and _all_valid(c, p, d, n, LAST_COMMAND)):
+          == n.shape == (self.players,) and c.flags.carray and p.flags.carray
+          and d.flags.carray and n.flags.carray and _all_valid(c, p, d, n, LAST_COMMAND)):
         return [c, p, d, n]
     if not isinstance(action, Mapping):
       raise ValueError(f"an action must be a dict with keys {list(ACTION_FIELDS)}, one (players,) "
@@ -158,37 +162,44 @@ class Keepaway(control.Task):
                        + (f"missing {missing}" if missing else "")
                        + ("; " if missing and unknown else "")
                        + (f"unknown {unknown}" if unknown else ""))
-    arrays = []
-    for key in ACTION_FIELDS:
-      try:
-        a = np.asarray(action[key])
-      except Exception as e:      # ragged lists and the like
-        raise ValueError(f"action[{key!r}] is not an array: {e}") from None
-      if a.shape != (self.players,):
-        raise ValueError(f"action[{key!r}] must have shape ({self.players},): one entry per "
-                         f"player, keepers first, then takers; got shape {a.shape}")
-      kind = a.dtype.kind
+    given = [self._field_array(action, key) for key in ACTION_FIELDS]
+    # "CAW": the layout the kernels were compiled for (C-contiguous, aligned, writable).
+    arrays = [np.require(a, _INT if key == "command" else _FLOAT, "CAW")
+              for key, a in zip(ACTION_FIELDS, given)]
+    if _all_valid(*arrays, LAST_COMMAND):
+      return arrays
+    for key, a, original in zip(ACTION_FIELDS, arrays, given):
+      bad = _first_bad(a, 0, LAST_COMMAND) if key == "command" else _first_bad(a, -1.0, 1.0)
+      if bad < 0:
+        continue
+      value = original[bad].item()      # as given: a uint64 2**63 is negative once int64
       if key == "command":
-        if kind not in "iu":
-          raise ValueError(f"action['command'] must hold integers {_COMMAND_NAMES}; got dtype "
-                           f"{a.dtype}")
-        a = a.astype(np.int64, copy=False)
-        bad = _first_bad(a, 0, LAST_COMMAND)
-        if bad >= 0:
-          raise ValueError(f"action['command'][{bad}] ({self._name(bad)}) must be "
-                           f"{_COMMAND_NAMES}, got {a[bad]!r}")
-      else:
-        if kind not in "iuf":
-          raise ValueError(f"action[{key!r}] must hold real numbers in [-1, 1]; got dtype "
-                           f"{a.dtype}")
-        a = a.astype(np.float64, copy=False)
-        bad = _first_bad(a, -1.0, 1.0)
-        if bad >= 0:
-          what = "finite" if not np.isfinite(a[bad]) else "in [-1, 1]"
-          raise ValueError(f"action[{key!r}][{bad}] ({self._name(bad)}) must be {what}, "
-                           f"got {a[bad]!r}")
-      arrays.append(a)
-    return arrays
+        raise ValueError(f"action['command'][{bad}] ({self._name(bad)}) must be "
+                         f"{_COMMAND_NAMES}, got {value!r}")
+      what = "finite" if not np.isfinite(a[bad]) else "in [-1, 1]"
+      raise ValueError(f"action[{key!r}][{bad}] ({self._name(bad)}) must be {what}, "
+                       f"got {value!r}")
+    return arrays      # not reached: _all_valid and _first_bad test the same ranges
+
+  def _field_array(self, action, key: str) -> np.ndarray:
+    """`action[key]` as an array of the right shape and kind (not yet converted), or ValueError."""
+    value = action[key]
+    if isinstance(value, np.ma.MaskedArray):
+      raise ValueError(f"action[{key!r}] is a masked array, whose mask would be ignored; pass "
+                       "a plain array (value.filled(...))")
+    try:
+      a = np.asarray(value)
+    except Exception as e:      # ragged lists and the like
+      raise ValueError(f"action[{key!r}] is not an array: {e}") from None
+    if a.shape != (self.players,):
+      raise ValueError(f"action[{key!r}] must have shape ({self.players},): one entry per "
+                       f"player, keepers first, then takers; got shape {a.shape}")
+    if key == "command" and a.dtype.kind not in "iu":
+      raise ValueError(f"action['command'] must hold integers {_COMMAND_NAMES}; got dtype "
+                       f"{a.dtype}")
+    if key != "command" and a.dtype.kind not in "iuf":
+      raise ValueError(f"action[{key!r}] must hold real numbers in [-1, 1]; got dtype {a.dtype}")
+    return a
 
   def before_step(self, action, physics):
     """Applies the players' commands, the speed caps and the movement and turn noise."""

@@ -119,6 +119,12 @@ def test_bad_learner_parameters_are_rejected():
   for kwargs, word in (({"alpha": 0}, "alpha"), ({"gamma": 1.5}, "gamma"), ({"epsilon": -1}, "epsilon")):
     with pytest.raises(ValueError, match=word):
       QLearner(3, small_coder(), **kwargs)
+  # A subnormal step size: every update would round to nothing, silently.
+  for alpha in (1e-320, 5e-324):
+    with pytest.raises(ValueError, match="alpha .* is too small"):
+      QLearner(3, small_coder(), alpha=alpha)
+    with pytest.raises(ValueError, match="alpha .* is too small"):
+      learning.LearnConfig(alpha=alpha).check()
 
 
 def test_a_seeded_short_run_improves_and_beats_hand_coded(tmp_path):

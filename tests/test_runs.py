@@ -10,6 +10,7 @@ import math
 import os
 import pathlib
 import random
+import re
 import shutil
 import signal
 import subprocess
@@ -280,6 +281,7 @@ DAMAGE = {
     "wall time as a list": lambda a: a.update(wall_s=np.zeros(3)),
     "weights flat": lambda a: a.update(weights=a["weights"].ravel()),
     "weights of another size": lambda a: a.update(weights=a["weights"][:, :, :100]),
+    "weights not finite": lambda a: a["weights"].__setitem__((0, 1, 2), np.nan),
     "headings as text": lambda a: a.update(headings=np.array(["north"] * 5)),
     "config with an unknown key": lambda a: a.update(config=np.array('{"alphaa": 0.1}')),
     "config a list": lambda a: a.update(config=np.array("[1, 2]")),
@@ -294,6 +296,15 @@ def test_a_damaged_checkpoint_is_a_clear_error(reference, tmp_path, damage):
   with pytest.raises(ValueError, match="checkpoint|run config"):
     learning.run(None, folder, resume=True)
   with pytest.raises(ValueError, match="checkpoint|run config"):
+    learning.evaluate(folder, 1, 0)
+
+
+def test_non_finite_weights_are_named_as_such(reference, tmp_path):
+  folder = damaged(reference, tmp_path / "run", DAMAGE["weights not finite"])
+  message = f"checkpoint {folder / 'checkpoint.npz'} is damaged: its weights are not finite"
+  with pytest.raises(ValueError, match=re.escape(message)):
+    learning.run(None, folder, resume=True)
+  with pytest.raises(ValueError, match=re.escape(message)):
     learning.evaluate(folder, 1, 0)
 
 

@@ -116,6 +116,7 @@ def test_the_command_line_repeats_grid_and_takes_the_configs_defaults():
 
 @pytest.mark.parametrize("flags,word", [(["--grid", "bogus=1"], "bogus"),
                                         (["--grid", "alpha=3"], "alpha"),
+                                        (["--grid", "alpha=1e-320"], "too small"),
                                         (["--grid", "lam=0.5"], "lam"),
                                         (["--address", "auto"], "ray"),
                                         (["--seeds", "0"], "seeds")])

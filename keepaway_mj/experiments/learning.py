@@ -212,6 +212,8 @@ def load_checkpoint(path) -> dict:
       raise ValueError(f"checkpoint {path} is damaged: {key!r} is not JSON") from None
   if min(int(saved["episodes"]), int(saved["cycles"])) < 0:
     raise ValueError(f"checkpoint {path} is damaged: negative counts")
+  if not np.isfinite(saved["weights"]).all():
+    raise ValueError(f"checkpoint {path} is damaged: its weights are not finite (NaN or inf)")
   config_from_checkpoint(saved, path)
   return saved
 

@@ -54,6 +54,9 @@ class TileLearner(DecisionPolicy):
           name == "alpha" and value == 0):
         raise ValueError(f"{name} must be in {'(' if name == 'alpha' else '['}{lo:g}, {hi:g}], "
                          f"got {value!r}")
+    if alpha / coder.n_tiles < np.finfo(float).tiny:     # subnormal: updates would round away
+      raise ValueError(f"alpha {alpha!r} is too small: its step per active tile (alpha / "
+                       f"{coder.n_tiles} tiles) is below {np.finfo(float).tiny:.3g}")
     self.keepers, self.coder = keepers, coder
     self.alpha, self.gamma, self.epsilon, self.learn = float(alpha), float(gamma), float(epsilon), learn
     self.weights = np.zeros((keepers, keepers, coder.memory))     # (forward, action, tile)
@@ -102,9 +105,10 @@ class TileLearner(DecisionPolicy):
   def load_state(self, saved) -> None:
     """Restores what `state` returned, after checking its shapes."""
     w = saved["weights"]
-    if w.shape != self.weights.shape or not np.all(np.isfinite(w)):
-      raise ValueError(f"checkpoint weights have shape {w.shape}, expected {self.weights.shape} "
-                       "(or are not finite)")
+    if w.shape != self.weights.shape:
+      raise ValueError(f"checkpoint weights have shape {w.shape}, expected {self.weights.shape}")
+    if not np.isfinite(w).all():
+      raise ValueError("checkpoint weights are not finite (NaN or inf)")
     self.weights[...] = w
     self.action_counts[...] = saved["action_counts"]
     self.random.bit_generator.state = json.loads(str(saved["learner_random"]))

@@ -89,7 +89,8 @@ def test_reseeding_repeats_an_episode_although_headings_carry_over():
                                          ("1", "integer"), (True, "integer"),
                                          (np.True_, "integer"), (1 + 0j, "integer"),
                                          (np.complex128(1), "integer"), (np.array(1.0), "integer"),
-                                         (np.array([1]), "integer"), (None, "integer")])
+                                         (np.array([1]), "integer"), (None, "integer"),
+                                         (np.ma.masked_array(1, mask=True), "integer")])
 def test_bad_actions_are_clear_errors(action, word):
   env = KeepawayEnv()
   env.reset(seed=0)

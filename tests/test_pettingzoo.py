@@ -93,6 +93,9 @@ def test_the_same_seed_repeats_an_episode_after_others_were_played():
     (nothing(neck=True), "neck"),
     (nothing(command=np.complex128(1)), "command"),
     (nothing(command="1"), "command"),
+    (nothing(command=np.ma.masked_array(1, mask=True)), "command"),
+    (nothing(power=np.ma.masked_array(0.5, mask=True)), "power"),
+    (nothing(neck=np.ma.masked), "neck"),
     (np.zeros(4), "dict"),
     (None, "dict"),
 ])

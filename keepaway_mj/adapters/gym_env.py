@@ -115,7 +115,7 @@ class KeepawayEnv(gymnasium.Env):
     if self._game is None:
       raise RuntimeError("call reset() before step()")
     if isinstance(action, (bool, np.bool_)) or not (
-        isinstance(action, (int, np.integer)) or (isinstance(action, np.ndarray)
+        isinstance(action, (int, np.integer)) or (type(action) is np.ndarray    # not masked
                                                   and action.shape == ()
                                                   and np.issubdtype(action.dtype, np.integer))):
       raise ValueError(f"action must be an integer in [0, {self.keepers - 1}], got {action!r} "

@@ -112,7 +112,7 @@ class KeepawayParallelEnv(ParallelEnv):
         value = act[key]
         if np.ndim(value) != 0:
           raise ValueError(f"{agent}: {key} must be a scalar, got shape {np.shape(value)}")
-        value = value.item() if isinstance(value, np.ndarray) else value
+        value = value.item() if type(value) is np.ndarray else value     # a masked one is refused
         if key == "command":
           if (isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral)
               or not 0 <= value <= 3):

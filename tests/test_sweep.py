@@ -253,6 +253,57 @@ def test_a_local_worker_lost_mid_run_is_retried_from_its_checkpoint(tmp_path):
   lost_worker_run(tmp_path, "local")
 
 
+class Sleeper:
+  """A job that plays for `seconds`, its worker's pid in `pid` while it runs (a picklable job)."""
+
+  hours = 0.0
+
+  def __init__(self, folder, seconds):
+    self.folder, self.seconds = folder, seconds
+
+  def __call__(self, folder, progress):
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "pid").write_text(str(os.getpid()))
+    time.sleep(self.seconds)
+    (folder / "pid").unlink()
+    (folder / "runs").open("a").write("done\n")
+
+
+def test_a_lost_local_worker_costs_an_attempt_only_to_the_job_it_ran(tmp_path):
+  # Six jobs on two workers; four kills, each of a different running job.  Every kill breaks
+  # the pool; if every job on it counted the loss, a job would pass RETRIES and fail the sweep.
+  jobs = [(f"j{i}", Sleeper(f"j{i}", 2.0)) for i in range(6)]
+  engine = engines.ENGINES["local"](tmp_path, 2)
+  killed = []
+
+  def kill():
+    deadline = time.monotonic() + 240
+    while len(killed) <= engines.RETRIES and time.monotonic() < deadline:
+      for key, _ in jobs:
+        pid_file = tmp_path / key / "pid"
+        if key not in killed and pid_file.exists():
+          try:
+            pid = int(pid_file.read_text())
+          except ValueError:      # caught mid-write
+            continue
+          os.kill(pid, signal.SIGKILL)
+          killed.append(key)
+          for other, _ in jobs:        # the pool stops the other worker: its file is stale
+            (tmp_path / other / "pid").unlink(missing_ok=True)
+          break
+      time.sleep(0.05)
+
+  killer = threading.Thread(target=kill, daemon=True)
+  killer.start()
+  lost = engines.execute(jobs, tmp_path, engine)
+  killer.join()
+  assert len(killed) == engines.RETRIES + 1
+  assert sorted(entry["folder"] for entry in lost) == sorted(killed)
+  assert all(entry["attempt"] == 1 for entry in lost)
+  for key, _ in jobs:
+    assert (tmp_path / key / "runs").read_text() == "done\n", key
+
+
 # Ray tests last: nothing forks after a Ray instance has started in this process.
 @pytest.fixture
 def ray():

@@ -13,13 +13,16 @@ checkpoint, from which the job resumes when it is called again.
   driver's file system.
 
 On either engine, a job whose worker dies (killed, out of memory, node lost) runs again
-from the last checkpoint that reached the results folder, up to `RETRIES` times.
+from the last checkpoint that reached the results folder, up to `RETRIES` times.  On
+`local` one dead worker breaks the whole pool: the jobs queued or running beside it are
+resubmitted too, without counting against them.
 """
 
 import concurrent.futures
 import multiprocessing
 import os
 import pathlib
+import signal
 import tempfile
 import time
 
@@ -87,6 +90,7 @@ class _Driver:
   def submit(self, key, job):
     self.jobs[key] = job
     self.attempts[key] = self.attempts.get(key, -1) + 1
+    self.pids.pop(key, None)      # known again once this attempt reports
     return self._submit(key, job, self.attempts[key])
 
   def _take(self, report):
@@ -111,7 +115,10 @@ class LocalEngine(_Driver):
     self.manager = self.context.Manager()     # a queue that survives a worker killed mid-put
     self.queue = self.manager.Queue()
     self.pool = None
-    self.handles = {}
+    self.handles = {}         # each job's future: its key
+    self.on_pool = set()      # the futures of the pool now running
+    self.dead = set()         # the pids of the workers whose death broke the last pool
+    self.reports_pending = []
 
   def _submit(self, key, job, attempt):
     if self.pool is None:
@@ -119,24 +126,58 @@ class LocalEngine(_Driver):
     future = self.pool.submit(_run_local, key, attempt, job, str(self.root / job.folder),
                               self.queue)
     self.handles[future] = key
+    self.on_pool.add(future)
     return future
 
   def wait(self, handles, timeout):
-    """(finished, lost) among `handles` within `timeout` s; a job's own error is raised."""
-    done, _ = concurrent.futures.wait(handles, timeout, concurrent.futures.FIRST_COMPLETED)
-    finished, lost = [], []
-    for future in done:
-      try:
+    """(finished, lost, requeued) among `handles` within `timeout` s; a job's own error is raised.
+
+    A worker's death breaks the pool and fails every job on it: those that were running in
+    the dead worker are lost; the others, queued or running in a worker the pool then
+    stopped, are to be requeued.
+    """
+    concurrent.futures.wait(handles, timeout, concurrent.futures.FIRST_COMPLETED)
+    if any(_broken(f) for f in handles if f in self.on_pool):
+      self.dead = self._bury_pool()
+    finished, lost, requeued = [], [], []
+    for future in handles:
+      if not future.done():
+        continue
+      key = self.handles.pop(future)
+      self.on_pool.discard(future)
+      if _broken(future):
+        (lost if self.pids.get(key) in self.dead else requeued).append(future)
+      else:
         future.result()
         finished.append(future)
-      except concurrent.futures.process.BrokenProcessPool:
-        lost.append(future)      # a worker died: the pool and every job on it are gone
-    if lost:
-      self.pool.shutdown(wait=False, cancel_futures=True)
-      self.pool = None
-    return finished, lost
+    return finished, lost, requeued
 
-  def reports(self) -> list:
+  def _processes(self) -> list:
+    return list(getattr(self.pool, "_processes", {}).values())     # no public way in 3.11
+
+  def _bury_pool(self) -> set:
+    """Shuts a broken pool down; returns the pids of the workers that died on their own.
+
+    The pool stops its other workers with SIGTERM, so a worker that ended otherwise (a
+    SIGKILL, the OOM killer, a crash) is one that broke it.  One ended by SIGTERM looks
+    like the rest: then every worker counts as dead.
+    """
+    processes = self._processes()
+    self.pool.shutdown(wait=False, cancel_futures=True)
+    self.pool = None
+    for process in processes:
+      process.join(10)
+      if process.exitcode is None:
+        process.kill()
+        process.join()
+    # The pool failed its futures before stopping its workers: with them gone, all are done.
+    concurrent.futures.wait(self.on_pool, 10)
+    self.reports_pending += self._drain()      # every start report is in by now
+    exits = {process.pid: process.exitcode for process in processes}
+    return {pid for pid, code in exits.items() if code != -signal.SIGTERM} or set(exits)
+
+  def _drain(self) -> list:
+    """The reports of current attempts in the queue, taken."""
     out = []
     while True:
       try:
@@ -147,10 +188,14 @@ class LocalEngine(_Driver):
       if taken:
         out.append(taken)
 
+  def reports(self) -> list:
+    out, self.reports_pending = self.reports_pending + self._drain(), []
+    return out
+
   def close(self, abort=False):
     """Shuts the pool down; `abort` (an error or an interrupt) stops the running jobs too."""
     if self.pool is not None:
-      processes = list(getattr(self.pool, "_processes", {}).values())   # no public way in 3.11
+      processes = self._processes()
       self.pool.shutdown(wait=not abort, cancel_futures=True)
       if abort:
         for process in processes:
@@ -158,8 +203,15 @@ class LocalEngine(_Driver):
     self.manager.shutdown()
 
 
+def _broken(future) -> bool:
+  """Whether `future` failed because its pool broke (a worker died)."""
+  return (future.done() and not future.cancelled() and
+          isinstance(future.exception(), concurrent.futures.process.BrokenProcessPool))
+
+
 def _run_local(key, attempt, job, folder, queue):
   reporter = _Reporter(key, attempt, queue.put)
+  reporter.flush()      # tells the driver which worker runs the job, before it starts
   job(pathlib.Path(folder), reporter)
   reporter.flush()
 
@@ -194,7 +246,8 @@ class RayEngine(_Driver):
     return ref
 
   def wait(self, handles, timeout):
-    """(finished, lost) among `handles` within `timeout` s; a job's own error is raised."""
+    """(finished, lost, requeued) among `handles` within `timeout` s (none requeued: each task
+    is on its own); a job's own error is raised."""
     self.reports_pending += self._drain()     # snapshots first: a retry resumes from them
     ready, _ = self.ray.wait(list(handles), num_returns=len(handles), timeout=timeout)
     finished, lost = [], []
@@ -212,7 +265,7 @@ class RayEngine(_Driver):
       finished.append(ref)
     if lost:
       self.reports_pending += self._drain()
-    return finished, lost
+    return finished, lost, []
 
   def _drain(self) -> list:
     hours, snapshots = self.ray.get(self.inbox.take.remote())
@@ -293,11 +346,12 @@ def execute(jobs: list, root, engine, progress=None, done_hours=None) -> list:
   Each lost job is listed as {"folder", "attempt", "from_episode"}.
   """
   counted = dict(done_hours or {})
+  order = {key: i for i, (key, _) in enumerate(jobs)}
   running = {engine.submit(key, job): key for key, job in jobs}
-  lost_jobs = []
+  lost_jobs, losses = [], {}
   try:
     while running:
-      finished, lost = engine.wait(list(running), 0.5)
+      finished, lost, requeued = engine.wait(list(running), 0.5)
       for key, hours in engine.reports():
         hours = min(hours, engine.jobs[key].hours)     # the last episode ends past the total
         if progress is not None and hours > counted.get(key, 0.0):
@@ -309,14 +363,18 @@ def execute(jobs: list, root, engine, progress=None, done_hours=None) -> list:
         if progress is not None and rest > 0:
           progress.update(rest)
         counted[key] = max(engine.jobs[key].hours, counted.get(key, 0.0))
+      resubmit = [running.pop(handle) for handle in requeued]     # not their fault
       for handle in lost:
         key = running.pop(handle)
         job = engine.jobs[key]
-        if engine.attempts[key] >= RETRIES:
+        losses[key] = losses.get(key, 0) + 1
+        if losses[key] > RETRIES:
           raise RuntimeError(f"{job.folder}: its worker was lost {RETRIES + 1} times")
-        lost_jobs.append({"folder": job.folder, "attempt": engine.attempts[key] + 1,
+        lost_jobs.append({"folder": job.folder, "attempt": losses[key],
                           "from_episode": _checkpoint_episodes(engine.root / job.folder)})
-        running[engine.submit(key, job)] = key
+        resubmit.append(key)
+      for key in sorted(resubmit, key=order.get):      # in the jobs' own order
+        running[engine.submit(key, engine.jobs[key])] = key
   except BaseException:
     engine.close(abort=True)
     raise

@@ -1,11 +1,13 @@
 """Atomic file writes: write to a temporary file beside the target, then rename.
 
 An interrupted run therefore never leaves a half-written result; what a kill leaves
-is at most a temporary file, which `remove_leftovers` clears on the next start.
+is at most a temporary file, which `remove_leftovers` clears on the next start.  A full
+disk likewise leaves the last complete file in place, and says so (`NoSpace`).
 Files get the permissions the umask gives (0644 under the usual 022), as `open` would.
 """
 
 import contextlib
+import errno
 import json
 import math
 import os
@@ -13,6 +15,26 @@ import pathlib
 import tempfile
 
 TMP_SUFFIX = ".tmp"
+FULL = (errno.ENOSPC, errno.EDQUOT)
+
+
+class NoSpace(OSError):
+  """A write that found its disk (or quota) full; the files already there are intact."""
+
+
+@contextlib.contextmanager
+def naming_a_full_disk(folder):
+  """Turns a "no space left" OSError in the block into `NoSpace`, one line naming `folder`."""
+  try:
+    yield
+  except NoSpace:
+    raise
+  except OSError as e:
+    if e.errno not in FULL:
+      raise
+    raise NoSpace(f"no space left on the device to write in {folder}; the files written before "
+                  "are kept (a learning run keeps its last checkpoint): free some space and run "
+                  "the command again") from None
 
 
 def _umask() -> int:
@@ -33,16 +55,17 @@ def _umask() -> int:
 def replacing(path, mode="w"):
   """Opens a temporary file that replaces `path` only when the block finishes cleanly."""
   path = pathlib.Path(path)
-  path.parent.mkdir(parents=True, exist_ok=True)
-  fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=TMP_SUFFIX)
-  try:
-    os.fchmod(fd, 0o666 & ~_umask())      # mkstemp makes 0600
-    with os.fdopen(fd, mode) as f:
-      yield f
-    os.replace(tmp, path)
-  except BaseException:
-    os.unlink(tmp)
-    raise
+  with naming_a_full_disk(path.parent):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=TMP_SUFFIX)
+    try:
+      os.fchmod(fd, 0o666 & ~_umask())      # mkstemp makes 0600
+      with os.fdopen(fd, mode) as f:
+        yield f
+      os.replace(tmp, path)
+    except BaseException:
+      os.unlink(tmp)
+      raise
 
 
 def remove_leftovers(folder) -> list:

@@ -25,6 +25,7 @@ import inspect
 import sys
 import typing
 
+from keepaway_mj import atomic
 from keepaway_mj.configs import option
 from keepaway_mj.decisions.policies import POLICIES
 from keepaway_mj.experiments import benchmarks, demo, figure7, learning, replay, runs, sweep
@@ -290,8 +291,9 @@ def parse(argv=None, p=None) -> tuple[str, object]:
 def main(argv=None) -> int:
   """Runs the experiment the command line asks for; returns the exit status.
 
-  A bad value exits with its message (status 2).  A learning run stopped by SIGINT or
-  SIGTERM checkpoints and says how to resume it (status 128 + the signal's number).
+  A bad value exits with its message (status 2), a full disk with one line (status 1).
+  A learning run stopped by SIGINT or SIGTERM checkpoints and says how to resume it
+  (status 128 + the signal's number).
   """
   p = parser()
   name, config = parse(argv, p)
@@ -300,6 +302,9 @@ def main(argv=None) -> int:
     EXPERIMENTS[name](config)
   except ValueError as e:
     p.error(str(e))
+  except atomic.NoSpace as e:
+    print(f"{p.prog}: error: {e}", file=sys.stderr)
+    return 1
   except runs.Interrupted as e:
     command = "python train.py" if p.prog.endswith(".py") else p.prog
     print(f"{e}; resume with: {command} learn --resume {e.folder}", file=sys.stderr)

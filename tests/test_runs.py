@@ -5,6 +5,7 @@ as an uninterrupted run; anything that cannot be used is refused with a message,
 never a traceback.
 """
 
+import errno
 import json
 import math
 import os
@@ -165,6 +166,41 @@ def test_a_signal_checkpoints_and_says_how_to_resume(tmp_path, signum):
 
 
 # 8. Temporary files killed writes left behind are removed.
+
+def no_space(*args, **kwargs):
+  raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+
+def last_line(capsys) -> str:
+  err = capsys.readouterr().err
+  assert "Traceback" not in err, err
+  return err.strip().splitlines()[-1]
+
+
+def test_a_full_disk_on_resume_is_one_clear_line_and_keeps_the_last_checkpoint(
+    reference, tmp_path, monkeypatch, capsys):
+  folder = tmp_path / "run"
+  shutil.copytree(reference, folder)
+  before = (folder / "checkpoint.npz").read_bytes()
+  monkeypatch.setattr(np, "savez_compressed", no_space)      # the checkpoint's write
+  assert cli.main(["learn", "--resume", str(folder), "--hours", "0.15"]) == 1
+  line = last_line(capsys)
+  assert line.endswith(f"error: no space left on the device to write in {folder}; the files "
+                       "written before are kept (a learning run keeps its last checkpoint): free "
+                       "some space and run the command again"), line
+  assert (folder / "checkpoint.npz").read_bytes() == before
+  assert not list(folder.glob(f".*{atomic.TMP_SUFFIX}"))
+  monkeypatch.undo()
+  assert learning.run(None, folder, resume=True)["episodes"] == \
+      len(learning.read_curve(reference / "curve.csv"))
+
+
+def test_a_full_disk_at_a_runs_start_is_one_clear_line(tmp_path, monkeypatch, capsys):
+  monkeypatch.setattr(json, "dump", no_space)      # config.json, the run's first file
+  assert cli.main(["learn", "--hours", "0.01", "--out", str(tmp_path / "run")]) == 1
+  assert f"no space left on the device to write in {tmp_path / 'run'};" in last_line(capsys)
+  assert sorted(p.name for p in (tmp_path / "run").iterdir()) == [".lock"]
+
 
 def test_leftover_temporary_files_are_removed_on_start_and_on_resume(tmp_path):
   config = learning.LearnConfig(hours=0.01, seed=1)

@@ -24,8 +24,9 @@ def locked(folder):
   On entry the temporary files of killed writes are removed: nobody else is writing here.
   """
   folder = pathlib.Path(folder)
-  folder.mkdir(parents=True, exist_ok=True)
-  fd = os.open(folder / LOCK, os.O_RDWR | os.O_CREAT, 0o666)
+  with atomic.naming_a_full_disk(folder):
+    folder.mkdir(parents=True, exist_ok=True)
+    fd = os.open(folder / LOCK, os.O_RDWR | os.O_CREAT, 0o666)
   try:
     try:
       fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -33,8 +34,9 @@ def locked(folder):
       holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "another process"
       raise ValueError(f"{folder} is in use by another run (pid {holder}); wait for it to "
                        "finish or choose another folder") from None
-    os.ftruncate(fd, 0)
-    os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+    with atomic.naming_a_full_disk(folder):
+      os.ftruncate(fd, 0)
+      os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
     atomic.remove_leftovers(folder)
     yield folder
   finally:

@@ -1,9 +1,11 @@
 """Sweeps: statistics by hand, grids, a small sweep, skipping and resuming, lost workers, engines."""
 
+import dataclasses
 import json
 import math
 import os
 import pathlib
+import re
 import shutil
 import signal
 import subprocess
@@ -214,6 +216,47 @@ def test_a_folder_with_another_runs_checkpoint_is_refused_before_any_work(small,
   with pytest.raises(ValueError, match="other settings"):
     sweep.run(sweep.SweepConfig(**SMALL, out=str(tmp_path)))
   assert not (tmp_path / "alpha_0.125").exists()
+
+
+def cut_to_one_row(text):
+  return "".join(text.splitlines(keepends=True)[:2])
+
+
+def with_value(key, value):
+  return lambda text: json.dumps({**json.loads(text), key: value})
+
+
+DAMAGED = {
+    "garbage": ("alpha_0.125/seed_0/summary.json", lambda t: "\x00\x01 not json", "not JSON"),
+    "empty": ("alpha_0.125/seed_1/summary.json", lambda t: "{}", "it lacks 'episodes'"),
+    "a list": ("alpha_0.25/seed_0/greedy/summary.json", lambda t: "[1, 2]", "not a JSON object"),
+    "text for a number": ("alpha_0.25/seed_1/greedy/summary.json", with_value("mean_s", "x"),
+                          "'mean_s' is 'x', not a finite number"),
+    "episodes as a float": ("alpha_0.25/seed_1/summary.json", with_value("episodes", 0.5),
+                            "'episodes' is 0.5, not a count"),
+    "hand-coded mean 0": ("benchmarks/3v2_20m_full/hand/seed_1/summary.json",
+                          with_value("mean_s", 0), "'mean_s' is 0, not a positive number"),
+    "a curve cut to one row": ("alpha_0.25/seed_0/curve.csv", cut_to_one_row,
+                               "is damaged: it has 1 rows"),
+}
+
+
+def files(folder) -> dict:
+  return {p: p.read_bytes() for p in pathlib.Path(folder).rglob("*")
+          if p.is_file() and p.name != ".lock"}
+
+
+@pytest.mark.parametrize("damage", DAMAGED)
+def test_a_finished_sweeps_damaged_file_is_named_and_changes_nothing(small, tmp_path, damage):
+  config, _, _ = small
+  shutil.copytree(config.out, tmp_path / "sweep")
+  name, change, word = DAMAGED[damage]
+  path = tmp_path / "sweep" / name
+  path.write_text(change(path.read_text()))
+  before = files(tmp_path / "sweep")
+  with pytest.raises(ValueError, match=re.escape(str(path)) + ".*" + re.escape(word)):
+    sweep.run(dataclasses.replace(config, out=str(tmp_path / "sweep")))
+  assert files(tmp_path / "sweep") == before
 
 
 def kill_when_checkpointed(engine, folder):

@@ -28,6 +28,7 @@ import itertools
 import json
 import math
 import pathlib
+import reprlib
 import tempfile
 import typing
 
@@ -313,8 +314,41 @@ def _rehearse(todo) -> list:
   return list(kinds)
 
 
-def _read(path) -> dict:
-  return json.loads(pathlib.Path(path).read_text())
+# What the summaries read from each kind of job's summary.json, and what each must be:
+# "positive" for a divisor; "or null" where one episode's interval is written as null.
+RUN_SUMMARY = {"episodes": "count", "first_500_mean_s": "number", "final_mean_s": "number",
+               "hold_fraction": "number", "cycles_per_s": "number"}
+GREEDY_SUMMARY = {"mean_s": "number", "ci95_s": "number or null"}
+BENCHMARK_SUMMARY = {"mean_s": "positive"}
+
+
+def _read(path, fields: dict) -> dict:
+  """A finished job's summary.json, its `fields` checked; ValueError naming the file if damaged."""
+  path = pathlib.Path(path)
+  damaged = f"{path} is damaged (delete it and run the sweep again to remake it)"
+  try:
+    data = json.loads(path.read_text())
+  except FileNotFoundError:
+    raise ValueError(f"{path} is missing") from None
+  except OSError as e:
+    raise ValueError(f"{path} cannot be read: {e.strerror}") from None
+  except ValueError as e:      # JSON's and UTF-8's errors
+    raise ValueError(f"{damaged}: not JSON ({e})") from None
+  if not isinstance(data, dict):
+    raise ValueError(f"{damaged}: not a JSON object")
+  for key, kind in fields.items():
+    if key not in data:
+      raise ValueError(f"{damaged}: it lacks {key!r}")
+    value = data[key]
+    number = (not isinstance(value, bool) and isinstance(value, (int, float))
+              and math.isfinite(value))
+    ok = {"count": number and isinstance(value, int) and value >= 0,
+          "positive": number and value > 0,
+          "number or null": number or value is None}.get(kind, number)
+    if not ok:
+      wanted = {"count": "a count", "positive": "a positive number"}.get(kind, f"a finite {kind}")
+      raise ValueError(f"{damaged}: {key!r} is {reprlib.repr(value)}, not {wanted}")
+  return data
 
 
 def summarize(config: RunsConfig, settings: dict, policies, jobs: dict, lost=(),
@@ -325,14 +359,15 @@ def summarize(config: RunsConfig, settings: dict, policies, jobs: dict, lost=(),
   for job in jobs.values():
     if isinstance(job, BenchmarkJob):
       bench.setdefault(task_name(dict(job.task)), {}).setdefault(job.policy, []).append(
-          _read(root / job.folder / "summary.json")["mean_s"])
-  seeds, rows = [], []
+          _read(root / job.folder / "summary.json", BENCHMARK_SUMMARY)["mean_s"])
+  seeds, rows, curves = [], [], {}       # all read and checked before anything is written
   for name, s in settings.items():
     runs = []
     for k in range(config.seeds):
       job = jobs[f"{name}/seed_{k}"]
-      r, g = _read(root / job.folder / "summary.json"), _read(root / job.folder / "greedy" /
-                                                               "summary.json")
+      r = _read(root / job.folder / "summary.json", RUN_SUMMARY)
+      g = _read(root / job.folder / "greedy" / "summary.json", GREEDY_SUMMARY)
+      curves.setdefault(name, []).append(_curve(root / job.folder, r["episodes"]))
       hand = bench[task_name(opponents(job.config))]["hand"][k]
       runs.append({"setting": name, "seed_index": k, "seed": job.config.seed,
                    "episodes": r["episodes"], "first_500_mean_s": r["first_500_mean_s"],
@@ -351,7 +386,7 @@ def summarize(config: RunsConfig, settings: dict, policies, jobs: dict, lost=(),
   atomic.write_text(root / "summary.csv", _csv(rows, ["setting", *keys]))
   atomic.write_text(root / "seeds.csv", _csv(seeds, []))
   atomic.write_text(root / "summary.md", markdown(result))
-  plot(root, config, settings, jobs, result, root / "curves.png", title)
+  plot(config, curves, result, root / "curves.png", title)
   atomic.write_json(root / "sweep.json", result)
   return result
 
@@ -444,15 +479,24 @@ def smoothed(rows: list, window: int, grid: np.ndarray) -> np.ndarray:
   return np.where((grid >= at[0]) & (grid <= at[-1]), np.interp(grid, at, mean), math.nan)
 
 
-def plot(root, config: RunsConfig, settings: dict, jobs: dict, result: dict, path,
-         title=None) -> None:
-  """Each setting's mean curve over seeds with its 95% band; the benchmarks as lines."""
+def _curve(folder: pathlib.Path, episodes: int) -> list:
+  """A finished run's curve rows, which must be as many as its summary.json's episodes."""
+  rows = learning.read_curve(folder / "curve.csv")
+  if len(rows) != episodes:
+    raise ValueError(f"{folder / 'curve.csv'} is damaged: it has {len(rows)} rows, "
+                     f"{folder / 'summary.json'} {episodes} episodes (delete {folder} and run "
+                     "the sweep again to remake the run)")
+  return rows
+
+
+def plot(config: RunsConfig, rows: dict, result: dict, path, title=None) -> None:
+  """Each setting's mean curve over seeds with its 95% band; the benchmarks as lines.
+
+  `rows` holds each setting's curves, one list of rows per seed."""
   import matplotlib
   matplotlib.use("Agg")
   import matplotlib.pyplot as plt
   grid = np.linspace(0, config.hours, GRID_POINTS)
-  rows = {name: [learning.read_curve(root / jobs[f"{name}/seed_{k}"].folder / "curve.csv")
-                 for k in range(config.seeds)] for name in settings}
   # A short run gets a shorter window, so that its curve still has a fifth of its episodes.
   window = max(1, min(config.smooth, min(len(r) for runs in rows.values() for r in runs) // 5))
   fig, ax = plt.subplots(figsize=(7.5, 4.8))

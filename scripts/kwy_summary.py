@@ -29,7 +29,7 @@ def main():
   try:
     rows = [(path, summary(path)) for path in args.logs]
   except (OSError, ValueError) as e:
-    raise SystemExit(f"error: {e}") from None
+    p.exit(2, f"error: {e}\n")      # bad input, as argparse exits for a bad flag
   print("| log | episodes | mean | median | taken |")
   print("|---|---|---|---|---|")
   for path, s in rows:

@@ -35,7 +35,7 @@ def main():
       p.error("give a game log and its .kwy, or --extract")
     print(server_replay.format_report(server_replay.replay(data, args.policy)))
   except (OSError, ValueError) as e:
-    raise SystemExit(f"error: {e}") from None
+    p.exit(2, f"error: {e}\n")      # bad input, as argparse exits for a bad flag
 
 
 if __name__ == "__main__":

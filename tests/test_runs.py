@@ -392,6 +392,12 @@ def a_file(tmp_path) -> pathlib.Path:
     ["figure7", "--hours", "10000", "--out", "{file}"],
     ["benchmarks", "--episodes", "1000000", "--out", "{file}"],
     ["replay", "--episodes", "100000", "--rerun", "{tmp}/missing/replay.rrd"],
+    # Places no one may write, whatever their permission bits tell root.
+    ["learn", "--hours", "10000", "--out", "/sys/x"],
+    ["learn", "--hours", "10000", "--out", "/proc/x"],
+    ["figure7", "--hours", "10000", "--out", "/proc"],
+    ["learn", "--hours", "10000", "--out", "{tmp}/run", "--rerun", "/proc/x.rrd"],
+    ["replay", "--episodes", "100000", "--rerun", "/proc/x.rrd"],
 ])
 def test_bad_paths_are_refused_before_any_work(reference, tmp_path, command):
   names = dict(file=a_file(tmp_path), tmp=tmp_path, run=reference)

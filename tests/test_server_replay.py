@@ -92,3 +92,15 @@ def test_the_script_reports_a_bad_file_without_a_traceback(tmp_path):
   r = subprocess.run([sys.executable, str(ROOT / "scripts" / "replay_server_log.py"), "--extract",
                       str(bad)], capture_output=True, text=True, cwd=ROOT)
   assert r.returncode != 0 and r.stderr.startswith("error:") and "Traceback" not in r.stderr
+
+
+@pytest.mark.parametrize("cut", [100, 30_000, 400_000])
+def test_the_script_reports_a_truncated_extract_without_a_traceback(tmp_path, cut):
+  whole = (ROOT / "tests" / "data" / "server_fullstate_hand2005.npz").read_bytes()
+  bad = tmp_path / "cut.npz"
+  bad.write_bytes(whole[:cut])
+  r = subprocess.run([sys.executable, str(ROOT / "scripts" / "replay_server_log.py"), "--extract",
+                      str(bad)], capture_output=True, text=True, cwd=ROOT)
+  assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+  assert r.stderr == f"error: {bad} is not a replay extract, or is truncated (File is not a zip " \
+      "file)\n"

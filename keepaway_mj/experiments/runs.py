@@ -11,6 +11,7 @@ import fcntl
 import os
 import pathlib
 import signal
+import tempfile
 
 from keepaway_mj import atomic
 
@@ -43,6 +44,17 @@ def locked(folder):
     os.close(fd)      # closing drops the lock
 
 
+def _can_write_in(folder: pathlib.Path, name: str, what: str) -> None:
+  """ValueError unless a file can be made in the existing `folder`: tried, not inferred from
+  permissions, which /proc, /sys or root's writes to them do not follow."""
+  try:
+    fd, probe = tempfile.mkstemp(dir=folder, prefix=".probe.", suffix=atomic.TMP_SUFFIX)
+  except OSError as e:
+    raise ValueError(f"{name} {what}: cannot write in {folder} ({e.strerror})") from None
+  os.close(fd)
+  os.unlink(probe)
+
+
 def _writable_dir(folder: pathlib.Path, name: str, what: str) -> None:
   """`folder` (which may not exist yet) can be created or written to."""
   probe = folder
@@ -52,8 +64,7 @@ def _writable_dir(folder: pathlib.Path, name: str, what: str) -> None:
     probe = probe.parent
   if not probe.is_dir():
     raise ValueError(f"{name} {what}: {probe} is a file, not a folder")
-  if not os.access(probe, os.W_OK | os.X_OK):
-    raise ValueError(f"{name} {what}: cannot write in {probe}")
+  _can_write_in(probe, name, what)
 
 
 def check_folder(path, name: str = "--out") -> None:
@@ -71,9 +82,9 @@ def check_file(path, name: str = "--rerun") -> None:
     raise ValueError(f"{name} {path} is a folder, not a file")
   if not path.parent.is_dir():
     raise ValueError(f"{name} {path}: its folder {path.parent} does not exist")
-  if not os.access(path.parent, os.W_OK | os.X_OK) or (path.exists() and
-                                                      not os.access(path, os.W_OK)):
+  if path.exists() and not os.access(path, os.W_OK):
     raise ValueError(f"{name} {path}: cannot write there")
+  _can_write_in(path.parent, name, str(path))
 
 
 class Stop:

@@ -102,8 +102,8 @@ def load(path) -> dict:
   try:
     with np.load(path, allow_pickle=False) as z:
       data = {k: z[k] for k in FIELDS}
-  except (KeyError, ValueError, OSError) as e:
-    raise ValueError(f"{path} is not a replay extract ({e})") from None
+  except Exception as e:    # zipfile, zlib and numpy raise many kinds for a damaged file
+    raise ValueError(f"{path} is not a replay extract, or is truncated ({e})") from None
   n = len(data["cycle"])
   shapes = {"episode": (n,), "ball": (n, 4), "players": (n, 5, 6), "counts": (n, 5, 3)}
   for k, shape in shapes.items():

@@ -49,6 +49,35 @@ def test_read_kwy_takes_the_server_log_and_ours(tmp_path):
     reference.read_kwy(bad)
 
 
+BAD_LOGS = {
+    "nan": ("1 0 20 nan taken\n", "k.kwy:1 has a duration (nan) that is not a finite number"),
+    "inf": ("1\t0\t20\tinf\tt\n", "k.kwy:1 has a duration (inf) that is not a finite number"),
+    "negative": ("1 0 20 2.0 taken\n2 20 40 -2 out\n", "k.kwy:2 has a duration (-2) that is "
+                 "not within its cycles 20 to 40"),
+    "1e308": ("1 0 20 1e308 taken\n", "k.kwy:1 has a duration (1e308) that is not within"),
+    "longer than its cycles": ("1\t0\t20\t21\tt\n", "k.kwy:1 has a duration (21)"),
+    "cycles backwards": ("1 20 0 2.0 taken\n", "k.kwy:1 has its cycles out of order"),
+    "ours after the server's": ("1\t0\t20\t20\tt\n2 20 40 2.0 taken\n",
+                                "k.kwy:2 is a line of ours (duration in s) after the server's"),
+    "the server's after ours": ("1 0 20 2.0 taken\n2\t20\t40\t20\to\n",
+                                "k.kwy:2 is a server line (duration in cycles) after lines of"),
+    "a 50 MB line": ("x" * 50_000_000 + "\n", "k.kwy:1 is not a .kwy episode line: '"
+                     + "x" * 80 + "'... (50,000,000 characters)\n"),
+    "binary": (b"PK\x03\x04\x14\x00\xff\xfe", "k.kwy is not a .kwy log: it is not text"),
+    "nul bytes": (b"1 0 20 2.0 taken\n\x00\x00\x00\n", "k.kwy:2 holds binary data"),
+}
+
+
+@pytest.mark.parametrize("log", BAD_LOGS)
+def test_kwy_summary_names_the_file_and_line_of_a_bad_duration_or_file(tmp_path, log):
+  content, message = BAD_LOGS[log]
+  path = tmp_path / "k.kwy"
+  (path.write_bytes if isinstance(content, bytes) else path.write_text)(content)
+  run = subprocess.run([sys.executable, str(SUMMARY), str(path)], capture_output=True, text=True)
+  assert run.returncode == 2 and "Traceback" not in run.stderr, run.stderr[:1000]
+  assert message in run.stderr and len(run.stderr) < 400, run.stderr[:1000]
+
+
 def test_the_script_sets_a_run_beside_the_framework(tmp_path):
   # A run's curve.csv, as a learning run writes it: 2,000 episodes, the second 1,000 longer.
   run = tmp_path / "sweep" / "setting" / "seed_0"

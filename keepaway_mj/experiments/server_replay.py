@@ -37,7 +37,7 @@ FIELDS = ("cycle", "episode", "ball", "players", "counts")
 def _episodes(kwy_path, episodes):
   """(start, end) cycles of the log's first `episodes` whole episodes (the first, begun before
   the players were ready, is skipped)."""
-  rows = [(start, end) for _, start, end, *_ in reference.kwy_rows(kwy_path, (int, int, int, int))]
+  rows = [(start, end) for _, start, end, *_ in reference.kwy_rows(kwy_path)]
   rows = rows[1:episodes + 1]
   if not rows:
     raise ValueError(f"{kwy_path} holds no whole episode")

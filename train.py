@@ -5,7 +5,10 @@ The same as the installed `keepaway-mj` command; see `keepaway_mj/cli.py`.
 
 import sys
 
-from keepaway_mj.cli import main
-
 if __name__ == "__main__":
+  try:
+    from keepaway_mj.cli import main
+  except KeyboardInterrupt:       # Ctrl-C while the modules load: as quiet as `main` is later
+    print("interrupted", file=sys.stderr)
+    sys.exit(130)
   sys.exit(main())

@@ -118,12 +118,13 @@ def run_sweep(config: sweep.SweepConfig) -> None:
 
 @contextlib.contextmanager
 def _resumable(config):
-  """Ends an interrupted sweep with one line saying how to finish it (no traceback)."""
+  """Ends an interrupted sweep with one line saying how to finish it (`main` prints it)."""
   try:
     yield
   except KeyboardInterrupt:
-    raise SystemExit(f"\ninterrupted: run the same command again to finish {config.out} "
-                     "(finished runs are kept, the others resume from their checkpoints)") from None
+    raise KeyboardInterrupt(f"\ninterrupted: run the same command again to finish {config.out} "
+                            "(finished runs are kept, the others resume from their "
+                            "checkpoints)") from None
 
 
 def given_flags(config) -> set:
@@ -293,11 +294,12 @@ def main(argv=None) -> int:
 
   A bad value exits with its message (status 2), a full disk with one line (status 1).
   A learning run stopped by SIGINT or SIGTERM checkpoints and says how to resume it
-  (status 128 + the signal's number).
+  (status 128 + the signal's number); any other Ctrl-C, start-up's included, ends with
+  one line and status 130, as a shell's does.
   """
-  p = parser()
-  name, config = parse(argv, p)
   try:
+    p = parser()
+    name, config = parse(argv, p)
     config.check()
     EXPERIMENTS[name](config)
   except ValueError as e:
@@ -309,7 +311,7 @@ def main(argv=None) -> int:
     command = "python train.py" if p.prog.endswith(".py") else p.prog
     print(f"{e}; resume with: {command} learn --resume {e.folder}", file=sys.stderr)
     return 128 + e.signum
-  except KeyboardInterrupt:
-    print("interrupted", file=sys.stderr)
+  except KeyboardInterrupt as e:
+    print(str(e) or "interrupted", file=sys.stderr)
     return 130
   return 0

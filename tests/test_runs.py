@@ -407,6 +407,28 @@ def test_bad_paths_are_refused_before_any_work(reference, tmp_path, command):
   assert "--out" in run.stderr or "--rerun" in run.stderr, run.stderr
 
 
+def test_a_dot_dot_after_a_missing_folder_is_refused_and_makes_nothing(tmp_path):
+  run = train("learn", "--hours", "10000", "--out", tmp_path / "a" / ".." / "b", timeout=120)
+  assert run.returncode == 2 and "Traceback" not in run.stderr, run.stderr
+  assert f"{tmp_path / 'a'} is not a folder, so '..' after it leads nowhere" in run.stderr
+  assert list(tmp_path.iterdir()) == []
+  (tmp_path / "a").mkdir()         # with a, the path is a plain one
+  run = train("learn", "--hours", "0.001", "--out", tmp_path / "a" / ".." / "b", timeout=120)
+  assert run.returncode == 0, run.stderr
+  assert sorted(p.name for p in tmp_path.iterdir()) == ["a", "b"]
+
+
+def test_ctrl_c_while_starting_up_is_one_line_and_status_130(tmp_path):
+  p = subprocess.Popen([sys.executable, "train.py", "learn", "--hours", "1", "--out",
+                        str(tmp_path / "run")], cwd=ROOT, stdout=subprocess.PIPE,
+                       stderr=subprocess.PIPE, text=True)
+  time.sleep(0.5)       # importing its modules takes a couple of seconds
+  p.send_signal(signal.SIGINT)
+  _, stderr = p.communicate(timeout=120)
+  assert (p.returncode, stderr) == (130, "interrupted\n")
+  assert not (tmp_path / "run").exists()
+
+
 @pytest.mark.skipif(os.geteuid() == 0, reason="root may write anywhere")
 def test_an_unwritable_folder_is_refused(tmp_path):
   locked = tmp_path / "locked"

@@ -183,6 +183,16 @@ def test_the_summary_is_the_statistics_of_the_runs_files(small):
     assert 0 <= row["p_value"] <= 1
 
 
+def test_the_text_tables_stay_aligned_with_long_setting_names(small):
+  _, result, _ = small
+  long = {**result, "summary": [dict(r, setting=r["setting"] + "-tilings_2005-lam_0.9-epsilon_0.05")
+                                for r in result["summary"]],
+          "seeds": [dict(r, setting=r["setting"] * 3) for r in result["seeds"]]}
+  for text in (sweep.table(long).splitlines()[:-1], sweep.seeds_table(long).splitlines()):
+    # Cells are padded to their column's width: only one too wide makes its line longer.
+    assert len({len(line) for line in text}) == 1, "\n".join(text)
+
+
 def test_a_rerun_skips_every_finished_run(small):
   config, result, _ = small
 
@@ -257,6 +267,25 @@ def test_a_finished_sweeps_damaged_file_is_named_and_changes_nothing(small, tmp_
   with pytest.raises(ValueError, match=re.escape(str(path)) + ".*" + re.escape(word)):
     sweep.run(dataclasses.replace(config, out=str(tmp_path / "sweep")))
   assert files(tmp_path / "sweep") == before
+
+
+def test_an_interrupted_sweep_says_how_to_finish_and_exits_130(tmp_path):
+  out = tmp_path / "sweep"
+  p = subprocess.Popen([sys.executable, "train.py", "sweep", "--grid", "alpha=0.125,0.25",
+                        "--seeds", "1", "--hours", "1", "--workers", "2", "--out", str(out)],
+                       cwd=pathlib.Path(__file__).parent.parent, stdout=subprocess.PIPE,
+                       stderr=subprocess.PIPE, text=True, start_new_session=True)
+  deadline = time.monotonic() + 240
+  while not (out / "alpha_0.125" / "seed_0" / "config.json").exists():
+    assert p.poll() is None and time.monotonic() < deadline, p.communicate()
+    time.sleep(0.05)
+  time.sleep(1.0)
+  os.killpg(p.pid, signal.SIGINT)      # as Ctrl-C does: to the workers too
+  _, stderr = p.communicate(timeout=120)
+  assert p.returncode == 130 and "Traceback" not in stderr, stderr
+  assert stderr.strip().splitlines()[-1] == (
+      f"interrupted: run the same command again to finish {out} (finished runs are kept, the "
+      "others resume from their checkpoints)")
 
 
 def kill_when_checkpointed(engine, folder):

@@ -72,6 +72,13 @@ def check_folder(path, name: str = "--out") -> None:
   path = pathlib.Path(path)
   if path.exists() and not path.is_dir():
     raise ValueError(f"{name} {path} is a file, not a folder")
+  parts = path.parts
+  for i in range(1, len(parts)):
+    # "a/../b" with no folder a: making the missing parents would make a, and leave it.
+    if parts[i] == ".." and not pathlib.Path(*parts[:i]).is_dir():
+      raise ValueError(f"{name} {path}: {pathlib.Path(*parts[:i])} is not a folder, so '..' "
+                       f"after it leads nowhere; give the path without it "
+                       f"({os.path.normpath(path)})")
   _writable_dir(path, name, str(path))
 
 

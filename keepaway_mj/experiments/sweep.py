@@ -432,9 +432,12 @@ def markdown(result: dict) -> str:
 
 
 def _aligned(header: dict, rows) -> list:
-  """Text lines of a table: `header` maps each column's title to its width (the first column
-  left-aligned, the rest right-aligned); `rows` are lists of cell strings."""
-  widths = list(header.values())
+  """Text lines of a table: `header` maps each column's title to its least width (a longer
+  cell widens its whole column; the first column left-aligned, the rest right-aligned);
+  `rows` are lists of cell strings."""
+  rows = [list(cells) for cells in rows]
+  widths = [max([width, len(title), *(len(cells[k]) for cells in rows)])
+            for k, (title, width) in enumerate(header.items())]
 
   def line(cells):
     return " ".join(c.ljust(w) if k == 0 else c.rjust(w)

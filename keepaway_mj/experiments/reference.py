@@ -101,10 +101,10 @@ def kwy_rows(path):
                          "in s) after the server's (in cycles); a log holds one kind")
         if not 0 <= start <= end <= MAX_CYCLE:
           raise at.error(f"has its cycles out of order or range ({start} to {end})")
-        # Ours is in seconds to 0.1 s, the cycle's length: a duration fits its cycles to half that.
-        longest = end - start if server else (end - start) / CYCLES_PER_S + 0.05
         if not math.isfinite(duration):
           raise at.error(f"has a duration ({fields[3]}) that is not a finite number")
+        # Ours is in seconds to 0.1 s, the cycle's length: a duration fits its cycles to half that.
+        longest = end - start if server else (end - start) / CYCLES_PER_S + 0.05
         if not 0 <= duration <= longest:
           raise at.error(f"has a duration ({fields[3]}) that is not within its cycles "
                          f"{start} to {end}")

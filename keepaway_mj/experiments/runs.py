@@ -45,8 +45,8 @@ def locked(folder):
 
 
 def _can_write_in(folder: pathlib.Path, name: str, what: str) -> None:
-  """ValueError unless a file can be made in the existing `folder`: tried, not inferred from
-  permissions, which /proc, /sys or root's writes to them do not follow."""
+  """ValueError unless a file can be made in the existing `folder`, found by trying: the
+  permission bits do not tell for /proc, /sys, or root."""
   try:
     fd, probe = tempfile.mkstemp(dir=folder, prefix=".probe.", suffix=atomic.TMP_SUFFIX)
   except OSError as e:

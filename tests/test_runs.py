@@ -5,11 +5,13 @@ as an uninterrupted run; anything that cannot be used is refused with a message,
 never a traceback.
 """
 
+import errno
 import json
 import math
 import os
 import pathlib
 import random
+import re
 import shutil
 import signal
 import subprocess
@@ -165,6 +167,41 @@ def test_a_signal_checkpoints_and_says_how_to_resume(tmp_path, signum):
 
 # 8. Temporary files killed writes left behind are removed.
 
+def no_space(*args, **kwargs):
+  raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+
+def last_line(capsys) -> str:
+  err = capsys.readouterr().err
+  assert "Traceback" not in err, err
+  return err.strip().splitlines()[-1]
+
+
+def test_a_full_disk_on_resume_is_one_clear_line_and_keeps_the_last_checkpoint(
+    reference, tmp_path, monkeypatch, capsys):
+  folder = tmp_path / "run"
+  shutil.copytree(reference, folder)
+  before = (folder / "checkpoint.npz").read_bytes()
+  monkeypatch.setattr(np, "savez_compressed", no_space)      # the checkpoint's write
+  assert cli.main(["learn", "--resume", str(folder), "--hours", "0.15"]) == 1
+  line = last_line(capsys)
+  assert line.endswith(f"error: no space left on the device to write in {folder}; the files "
+                       "written before are kept (a learning run keeps its last checkpoint): free "
+                       "some space and run the command again"), line
+  assert (folder / "checkpoint.npz").read_bytes() == before
+  assert not list(folder.glob(f".*{atomic.TMP_SUFFIX}"))
+  monkeypatch.undo()
+  assert learning.run(None, folder, resume=True)["episodes"] == \
+      len(learning.read_curve(reference / "curve.csv"))
+
+
+def test_a_full_disk_at_a_runs_start_is_one_clear_line(tmp_path, monkeypatch, capsys):
+  monkeypatch.setattr(json, "dump", no_space)      # config.json, the run's first file
+  assert cli.main(["learn", "--hours", "0.01", "--out", str(tmp_path / "run")]) == 1
+  assert f"no space left on the device to write in {tmp_path / 'run'};" in last_line(capsys)
+  assert sorted(p.name for p in (tmp_path / "run").iterdir()) == [".lock"]
+
+
 def test_leftover_temporary_files_are_removed_on_start_and_on_resume(tmp_path):
   config = learning.LearnConfig(hours=0.01, seed=1)
   leftovers = (".checkpoint.npz.k2j3h4.tmp", ".curve.csv.a8d7f6.tmp", ".summary.json.x1.tmp")
@@ -280,6 +317,7 @@ DAMAGE = {
     "wall time as a list": lambda a: a.update(wall_s=np.zeros(3)),
     "weights flat": lambda a: a.update(weights=a["weights"].ravel()),
     "weights of another size": lambda a: a.update(weights=a["weights"][:, :, :100]),
+    "weights not finite": lambda a: a["weights"].__setitem__((0, 1, 2), np.nan),
     "headings as text": lambda a: a.update(headings=np.array(["north"] * 5)),
     "config with an unknown key": lambda a: a.update(config=np.array('{"alphaa": 0.1}')),
     "config a list": lambda a: a.update(config=np.array("[1, 2]")),
@@ -294,6 +332,15 @@ def test_a_damaged_checkpoint_is_a_clear_error(reference, tmp_path, damage):
   with pytest.raises(ValueError, match="checkpoint|run config"):
     learning.run(None, folder, resume=True)
   with pytest.raises(ValueError, match="checkpoint|run config"):
+    learning.evaluate(folder, 1, 0)
+
+
+def test_non_finite_weights_are_named_as_such(reference, tmp_path):
+  folder = damaged(reference, tmp_path / "run", DAMAGE["weights not finite"])
+  message = f"checkpoint {folder / 'checkpoint.npz'} is damaged: its weights are not finite"
+  with pytest.raises(ValueError, match=re.escape(message)):
+    learning.run(None, folder, resume=True)
+  with pytest.raises(ValueError, match=re.escape(message)):
     learning.evaluate(folder, 1, 0)
 
 
@@ -345,6 +392,12 @@ def a_file(tmp_path) -> pathlib.Path:
     ["figure7", "--hours", "10000", "--out", "{file}"],
     ["benchmarks", "--episodes", "1000000", "--out", "{file}"],
     ["replay", "--episodes", "100000", "--rerun", "{tmp}/missing/replay.rrd"],
+    # Places no one may write, whatever their permission bits tell root.
+    ["learn", "--hours", "10000", "--out", "/sys/x"],
+    ["learn", "--hours", "10000", "--out", "/proc/x"],
+    ["figure7", "--hours", "10000", "--out", "/proc"],
+    ["learn", "--hours", "10000", "--out", "{tmp}/run", "--rerun", "/proc/x.rrd"],
+    ["replay", "--episodes", "100000", "--rerun", "/proc/x.rrd"],
 ])
 def test_bad_paths_are_refused_before_any_work(reference, tmp_path, command):
   names = dict(file=a_file(tmp_path), tmp=tmp_path, run=reference)
@@ -352,6 +405,28 @@ def test_bad_paths_are_refused_before_any_work(reference, tmp_path, command):
   assert run.returncode == 2, run.stderr
   assert "Traceback" not in run.stderr
   assert "--out" in run.stderr or "--rerun" in run.stderr, run.stderr
+
+
+def test_a_dot_dot_after_a_missing_folder_is_refused_and_makes_nothing(tmp_path):
+  run = train("learn", "--hours", "10000", "--out", tmp_path / "a" / ".." / "b", timeout=120)
+  assert run.returncode == 2 and "Traceback" not in run.stderr, run.stderr
+  assert f"{tmp_path / 'a'} is not a folder, so '..' after it leads nowhere" in run.stderr
+  assert list(tmp_path.iterdir()) == []
+  (tmp_path / "a").mkdir()         # with a, the path is a plain one
+  run = train("learn", "--hours", "0.001", "--out", tmp_path / "a" / ".." / "b", timeout=120)
+  assert run.returncode == 0, run.stderr
+  assert sorted(p.name for p in tmp_path.iterdir()) == ["a", "b"]
+
+
+def test_ctrl_c_while_starting_up_is_one_line_and_status_130(tmp_path):
+  p = subprocess.Popen([sys.executable, "train.py", "learn", "--hours", "1", "--out",
+                        str(tmp_path / "run")], cwd=ROOT, stdout=subprocess.PIPE,
+                       stderr=subprocess.PIPE, text=True)
+  time.sleep(0.5)       # importing its modules takes a couple of seconds
+  p.send_signal(signal.SIGINT)
+  _, stderr = p.communicate(timeout=120)
+  assert (p.returncode, stderr) == (130, "interrupted\n")
+  assert not (tmp_path / "run").exists()
 
 
 @pytest.mark.skipif(os.geteuid() == 0, reason="root may write anywhere")

@@ -1,9 +1,11 @@
 """Sweeps: statistics by hand, grids, a small sweep, skipping and resuming, lost workers, engines."""
 
+import dataclasses
 import json
 import math
 import os
 import pathlib
+import re
 import shutil
 import signal
 import subprocess
@@ -116,6 +118,7 @@ def test_the_command_line_repeats_grid_and_takes_the_configs_defaults():
 
 @pytest.mark.parametrize("flags,word", [(["--grid", "bogus=1"], "bogus"),
                                         (["--grid", "alpha=3"], "alpha"),
+                                        (["--grid", "alpha=1e-320"], "too small"),
                                         (["--grid", "lam=0.5"], "lam"),
                                         (["--address", "auto"], "ray"),
                                         (["--seeds", "0"], "seeds")])
@@ -180,6 +183,16 @@ def test_the_summary_is_the_statistics_of_the_runs_files(small):
     assert 0 <= row["p_value"] <= 1
 
 
+def test_the_text_tables_stay_aligned_with_long_setting_names(small):
+  _, result, _ = small
+  long = {**result, "summary": [dict(r, setting=r["setting"] + "-tilings_2005-lam_0.9-epsilon_0.05")
+                                for r in result["summary"]],
+          "seeds": [dict(r, setting=r["setting"] * 3) for r in result["seeds"]]}
+  for text in (sweep.table(long).splitlines()[:-1], sweep.seeds_table(long).splitlines()):
+    # Cells are padded to their column's width: only one too wide makes its line longer.
+    assert len({len(line) for line in text}) == 1, "\n".join(text)
+
+
 def test_a_rerun_skips_every_finished_run(small):
   config, result, _ = small
 
@@ -213,6 +226,66 @@ def test_a_folder_with_another_runs_checkpoint_is_refused_before_any_work(small,
   with pytest.raises(ValueError, match="other settings"):
     sweep.run(sweep.SweepConfig(**SMALL, out=str(tmp_path)))
   assert not (tmp_path / "alpha_0.125").exists()
+
+
+def cut_to_one_row(text):
+  return "".join(text.splitlines(keepends=True)[:2])
+
+
+def with_value(key, value):
+  return lambda text: json.dumps({**json.loads(text), key: value})
+
+
+DAMAGED = {
+    "garbage": ("alpha_0.125/seed_0/summary.json", lambda t: "\x00\x01 not json", "not JSON"),
+    "empty": ("alpha_0.125/seed_1/summary.json", lambda t: "{}", "it lacks 'episodes'"),
+    "a list": ("alpha_0.25/seed_0/greedy/summary.json", lambda t: "[1, 2]", "not a JSON object"),
+    "text for a number": ("alpha_0.25/seed_1/greedy/summary.json", with_value("mean_s", "x"),
+                          "'mean_s' is 'x', not a finite number"),
+    "episodes as a float": ("alpha_0.25/seed_1/summary.json", with_value("episodes", 0.5),
+                            "'episodes' is 0.5, not a count"),
+    "hand-coded mean 0": ("benchmarks/3v2_20m_full/hand/seed_1/summary.json",
+                          with_value("mean_s", 0), "'mean_s' is 0, not a positive number"),
+    "a curve cut to one row": ("alpha_0.25/seed_0/curve.csv", cut_to_one_row,
+                               "is damaged: it has 1 rows"),
+}
+
+
+def files(folder) -> dict:
+  return {p: p.read_bytes() for p in pathlib.Path(folder).rglob("*")
+          if p.is_file() and p.name != ".lock"}
+
+
+@pytest.mark.parametrize("damage", DAMAGED)
+def test_a_finished_sweeps_damaged_file_is_named_and_changes_nothing(small, tmp_path, damage):
+  config, _, _ = small
+  shutil.copytree(config.out, tmp_path / "sweep")
+  name, change, word = DAMAGED[damage]
+  path = tmp_path / "sweep" / name
+  path.write_text(change(path.read_text()))
+  before = files(tmp_path / "sweep")
+  with pytest.raises(ValueError, match=re.escape(str(path)) + ".*" + re.escape(word)):
+    sweep.run(dataclasses.replace(config, out=str(tmp_path / "sweep")))
+  assert files(tmp_path / "sweep") == before
+
+
+def test_an_interrupted_sweep_says_how_to_finish_and_exits_130(tmp_path):
+  out = tmp_path / "sweep"
+  p = subprocess.Popen([sys.executable, "train.py", "sweep", "--grid", "alpha=0.125,0.25",
+                        "--seeds", "1", "--hours", "1", "--workers", "2", "--out", str(out)],
+                       cwd=pathlib.Path(__file__).parent.parent, stdout=subprocess.PIPE,
+                       stderr=subprocess.PIPE, text=True, start_new_session=True)
+  deadline = time.monotonic() + 240
+  while not (out / "alpha_0.125" / "seed_0" / "config.json").exists():
+    assert p.poll() is None and time.monotonic() < deadline, p.communicate()
+    time.sleep(0.05)
+  time.sleep(1.0)
+  os.killpg(p.pid, signal.SIGINT)      # as Ctrl-C does: to the workers too
+  _, stderr = p.communicate(timeout=120)
+  assert p.returncode == 130 and "Traceback" not in stderr, stderr
+  assert stderr.strip().splitlines()[-1] == (
+      f"interrupted: run the same command again to finish {out} (finished runs are kept, the "
+      "others resume from their checkpoints)")
 
 
 def kill_when_checkpointed(engine, folder):
@@ -250,6 +323,57 @@ def lost_worker_run(tmp_path, engine_name):
 
 def test_a_local_worker_lost_mid_run_is_retried_from_its_checkpoint(tmp_path):
   lost_worker_run(tmp_path, "local")
+
+
+class Sleeper:
+  """A job that plays for `seconds`, its worker's pid in `pid` while it runs (a picklable job)."""
+
+  hours = 0.0
+
+  def __init__(self, folder, seconds):
+    self.folder, self.seconds = folder, seconds
+
+  def __call__(self, folder, progress):
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "pid").write_text(str(os.getpid()))
+    time.sleep(self.seconds)
+    (folder / "pid").unlink()
+    (folder / "runs").open("a").write("done\n")
+
+
+def test_a_lost_local_worker_costs_an_attempt_only_to_the_job_it_ran(tmp_path):
+  # Six jobs on two workers; four kills, each of a different running job.  Every kill breaks
+  # the pool; if every job on it counted the loss, a job would pass RETRIES and fail the sweep.
+  jobs = [(f"j{i}", Sleeper(f"j{i}", 2.0)) for i in range(6)]
+  engine = engines.ENGINES["local"](tmp_path, 2)
+  killed = []
+
+  def kill():
+    deadline = time.monotonic() + 240
+    while len(killed) <= engines.RETRIES and time.monotonic() < deadline:
+      for key, _ in jobs:
+        pid_file = tmp_path / key / "pid"
+        if key not in killed and pid_file.exists():
+          try:
+            pid = int(pid_file.read_text())
+          except ValueError:      # caught mid-write
+            continue
+          os.kill(pid, signal.SIGKILL)
+          killed.append(key)
+          for other, _ in jobs:        # the pool stops the other worker: its file is stale
+            (tmp_path / other / "pid").unlink(missing_ok=True)
+          break
+      time.sleep(0.05)
+
+  killer = threading.Thread(target=kill, daemon=True)
+  killer.start()
+  lost = engines.execute(jobs, tmp_path, engine)
+  killer.join()
+  assert len(killed) == engines.RETRIES + 1
+  assert sorted(entry["folder"] for entry in lost) == sorted(killed)
+  assert all(entry["attempt"] == 1 for entry in lost)
+  for key, _ in jobs:
+    assert (tmp_path / key / "runs").read_text() == "done\n", key
 
 
 # Ray tests last: nothing forks after a Ray instance has started in this process.

@@ -11,6 +11,7 @@ import fcntl
 import os
 import pathlib
 import signal
+import tempfile
 
 from keepaway_mj import atomic
 
@@ -24,8 +25,9 @@ def locked(folder):
   On entry the temporary files of killed writes are removed: nobody else is writing here.
   """
   folder = pathlib.Path(folder)
-  folder.mkdir(parents=True, exist_ok=True)
-  fd = os.open(folder / LOCK, os.O_RDWR | os.O_CREAT, 0o666)
+  with atomic.naming_a_full_disk(folder):
+    folder.mkdir(parents=True, exist_ok=True)
+    fd = os.open(folder / LOCK, os.O_RDWR | os.O_CREAT, 0o666)
   try:
     try:
       fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -33,12 +35,24 @@ def locked(folder):
       holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "another process"
       raise ValueError(f"{folder} is in use by another run (pid {holder}); wait for it to "
                        "finish or choose another folder") from None
-    os.ftruncate(fd, 0)
-    os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+    with atomic.naming_a_full_disk(folder):
+      os.ftruncate(fd, 0)
+      os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
     atomic.remove_leftovers(folder)
     yield folder
   finally:
     os.close(fd)      # closing drops the lock
+
+
+def _can_write_in(folder: pathlib.Path, name: str, what: str) -> None:
+  """ValueError unless a file can be made in the existing `folder`, found by trying: the
+  permission bits do not tell for /proc, /sys, or root."""
+  try:
+    fd, probe = tempfile.mkstemp(dir=folder, prefix=".probe.", suffix=atomic.TMP_SUFFIX)
+  except OSError as e:
+    raise ValueError(f"{name} {what}: cannot write in {folder} ({e.strerror})") from None
+  os.close(fd)
+  os.unlink(probe)
 
 
 def _writable_dir(folder: pathlib.Path, name: str, what: str) -> None:
@@ -50,8 +64,7 @@ def _writable_dir(folder: pathlib.Path, name: str, what: str) -> None:
     probe = probe.parent
   if not probe.is_dir():
     raise ValueError(f"{name} {what}: {probe} is a file, not a folder")
-  if not os.access(probe, os.W_OK | os.X_OK):
-    raise ValueError(f"{name} {what}: cannot write in {probe}")
+  _can_write_in(probe, name, what)
 
 
 def check_folder(path, name: str = "--out") -> None:
@@ -59,6 +72,13 @@ def check_folder(path, name: str = "--out") -> None:
   path = pathlib.Path(path)
   if path.exists() and not path.is_dir():
     raise ValueError(f"{name} {path} is a file, not a folder")
+  parts = path.parts
+  for i in range(1, len(parts)):
+    # "a/../b" with no folder a: making the missing parents would make a, and leave it.
+    if parts[i] == ".." and not pathlib.Path(*parts[:i]).is_dir():
+      raise ValueError(f"{name} {path}: {pathlib.Path(*parts[:i])} is not a folder, so '..' "
+                       f"after it leads nowhere; give the path without it "
+                       f"({os.path.normpath(path)})")
   _writable_dir(path, name, str(path))
 
 
@@ -69,9 +89,9 @@ def check_file(path, name: str = "--rerun") -> None:
     raise ValueError(f"{name} {path} is a folder, not a file")
   if not path.parent.is_dir():
     raise ValueError(f"{name} {path}: its folder {path.parent} does not exist")
-  if not os.access(path.parent, os.W_OK | os.X_OK) or (path.exists() and
-                                                      not os.access(path, os.W_OK)):
+  if path.exists() and not os.access(path, os.W_OK):
     raise ValueError(f"{name} {path}: cannot write there")
+  _can_write_in(path.parent, name, str(path))
 
 
 class Stop:

@@ -11,6 +11,7 @@
   keepaway-mj benchmarks --episodes 500 --out results/benchmarks
   keepaway-mj policy-eval --decision-steps 1100000 --out results/policy_eval
   keepaway-mj replay --policy hand --episodes 3 --rerun replay.rrd
+  keepaway-mj conformance --vision quantised --episodes 500    # beside the real server
   MUJOCO_GL=egl keepaway-mj replay --episodes 1 --video replay.gif
 
 `python train.py ...` is the same command line from a clone.  A subcommand's flags are
@@ -30,7 +31,8 @@ from tqdm import tqdm
 from keepaway_mj import atomic, kernels
 from keepaway_mj.configs import option
 from keepaway_mj.decisions.policies import POLICIES
-from keepaway_mj.experiments import benchmarks, demo, figure7, learning, replay, runs, sweep
+from keepaway_mj.experiments import benchmarks, conformance, demo, figure7, learning, replay, runs
+from keepaway_mj.experiments import sweep
 from keepaway_mj.experiments import policy_evaluation as pe
 from keepaway_mj.learning import LEARNERS
 from keepaway_mj.learning import OPTIONS as LEARNER_OPTIONS
@@ -232,6 +234,15 @@ def run_policy_eval(config: pe.EvalConfig) -> None:
         f"less), TD(0) {s['td_std']:.3f} ({s['td_reduction_pct']:.1f}% less); MC vs TD "
         f"{pe.format_p(s['mc_vs_td_p'])}")
   print(f"wrote {config.out}/summary.json, table.csv, figure5.png and dataset.npz")
+
+
+@EXPERIMENTS.add("conformance", label="our benchmark policies beside the real soccer server's "
+                 "(needs server/build.sh)")
+def run_conformance(config: conformance.ConformanceConfig) -> None:
+  with Bar(total=2 * config.episodes * len(config.policies()), unit="episode") as bar:
+    result = conformance.run(config, progress=bar)
+  print(conformance.markdown(result), end="")
+  print(f"wrote {config.out}/conformance.json, conformance.md, conformance.csv and histograms.png")
 
 
 @EXPERIMENTS.add("replay", label="record episodes of a policy for the rerun viewer")

@@ -268,10 +268,10 @@ def test_hours_bar_stops_at_its_total():
   # A run's last episode ends past the requested hours; the bar must not overshoot (tqdm warns).
   import io
   import warnings
-  from keepaway_mj.cli import hours_bar
+  from keepaway_mj.cli import HoursBar
   with warnings.catch_warnings():
     warnings.simplefilter("error")
-    with hours_bar(1.0, 2, file=io.StringIO()) as bar:
+    with HoursBar(1.0, 2, file=io.StringIO()) as bar:
       bar.update(0.7)
       bar.update(0.7)
       assert bar.n == pytest.approx(1.0)

@@ -358,7 +358,11 @@ def test_a_lost_local_worker_costs_an_attempt_only_to_the_job_it_ran(tmp_path):
             pid = int(pid_file.read_text())
           except ValueError:      # caught mid-write
             continue
-          os.kill(pid, signal.SIGKILL)
+          try:
+            os.kill(pid, signal.SIGKILL)
+          except ProcessLookupError:     # a stale file: the pool had already stopped it
+            (tmp_path / key / "pid").unlink(missing_ok=True)
+            continue
           killed.append(key)
           for other, _ in jobs:        # the pool stops the other worker: its file is stale
             (tmp_path / other / "pid").unlink(missing_ok=True)

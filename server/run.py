@@ -352,6 +352,12 @@ def main():
       errors = [l.strip() for l in f if "(error" in l]
     rejected[name.removesuffix(".log")] = {"count": len(errors), "first": errors[:3]}
   illegal = sum(r["count"] for r in rejected.values())
+  # In synch_mode the server waits up to 1.25 s for every player's (done); a player that
+  # misses it (the framework's main thread can miss its wake-up) acts not at all that cycle.
+  try:
+    missed = server_log().count("Someone missed a cycle")
+  except OSError:
+    missed = None
 
   result.update({
       "policy": args.policy, "vision": args.vision, "episodes_wanted": args.episodes,
@@ -361,6 +367,7 @@ def main():
       "server_command": server_cmd, "keeper_command": keeper_cmd, "taker_command": taker_cmd,
       "ports": {"port": port, "coach_port": coach_port, "olcoach_port": olcoach_port},
       "loopback": sockets, "rejected_commands": illegal, "rejected_by_player": rejected,
+      "missed_cycles": missed,
   })
   if lines:
     result["summary"] = summarise(lines)
@@ -376,6 +383,7 @@ def main():
     print(f"{args.policy}, {args.vision} vision: {s['episodes']} episodes, mean "
           f"{s['mean_s']:.2f} ± {s['ci95_s']:.2f} s, median {s['median_s']:.2f} s, "
           f"taken {100 * s['taken_fraction']:.0f}%, rejected commands {illegal}, "
+          f"missed cycles {missed}, "
           f"{wall:.0f} s wall; log {kwy}")
   if illegal:
     print(f"warning: the server rejected {illegal} commands: "

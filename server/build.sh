@@ -49,9 +49,7 @@ KEY=$({
   for p in "${PATCHES[@]}"; do echo "$(basename "$p") $(sha "$p")"; done
 } | sha256sum | cut -c1-16)
 
-CACHE=${KEEPAWAY_MJ_RCSS_CACHE:-$HOME/.cache/keepaway-mj/rcss}
-mkdir -p "$CACHE"
-CACHE=$(cd "$CACHE" && pwd)
+CACHE=$(realpath -m "${KEEPAWAY_MJ_RCSS_CACHE:-$HOME/.cache/keepaway-mj/rcss}")
 case "$CACHE/" in
   "$REPO/"*) echo "build.sh: the cache $CACHE lies inside the clone $REPO; set KEEPAWAY_MJ_RCSS_CACHE elsewhere" >&2; exit 2;;
 esac
@@ -89,6 +87,7 @@ if command -v dpkg-query >/dev/null; then
 fi
 
 # One build per key at a time; a second caller waits, then finds it built.
+mkdir -p "$CACHE"
 exec 9>"$CACHE/.$KEY.lock"
 flock 9
 if built; then echo "Built meanwhile by another call (key $KEY)."; report; exit 0; fi

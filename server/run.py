@@ -93,6 +93,24 @@ def episode_lines(path):
   return [l for l in lines if l.strip() and not l.startswith("#")], text
 
 
+def cut_kwy(path, n):
+  """Cuts the .kwy at `path` to its first n episodes (the header and their order unchanged;
+  an unfinished last line goes too); returns how many episode lines it removed."""
+  lines, text = episode_lines(path)
+  if len(lines) <= n and text.endswith("\n") or not text:
+    return 0
+  keep, seen = [], 0
+  for line in text.split("\n")[:-1]:
+    if line.strip() and not line.startswith("#"):
+      seen += 1
+      if seen > n:
+        break
+    keep.append(line)
+  with open(path, "w") as f:
+    f.write("\n".join(keep) + "\n")
+  return max(0, len(lines) - n)
+
+
 def kwy_header_counts(text):
   k = re.search(r"^# Keepers:\s*(\d+)", text, re.M)
   t = re.search(r"^# Takers:\s*(\d+)", text, re.M)
@@ -331,19 +349,8 @@ def main():
     wall = time.time() - started
     subprocess.run(["rm", "-rf", home])
 
+  cut = cut_kwy(kwy, args.episodes)
   lines, text = episode_lines(kwy)
-  cut = max(0, len(lines) - args.episodes)
-  if cut:              # keep exactly the first N episodes (header and order unchanged)
-    keep, seen = [], 0
-    for line in text.split("\n")[:-1]:
-      if line.strip() and not line.startswith("#"):
-        seen += 1
-        if seen > args.episodes:
-          break
-      keep.append(line)
-    with open(kwy, "w") as f:
-      f.write("\n".join(keep) + "\n")
-    lines = lines[:args.episodes]
   keepers, takers = kwy_header_counts(text)
 
   rejected = {}

@@ -93,8 +93,11 @@ flock 9
 if built; then echo "Built meanwhile by another call (key $KEY)."; report; exit 0; fi
 
 TMP=$(mktemp -d "$CACHE/.building-$KEY.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
 LOG=$TMP/build.log
+FAILED_LOG=$CACHE/.$KEY.failed.log
+trap 'echo "build.sh: the build failed; nothing was published" >&2
+      cp "$LOG" "$FAILED_LOG" 2>/dev/null && echo "build.sh: its log: $FAILED_LOG" >&2
+      rm -rf "$TMP"' EXIT
 START=$(date +%s)
 echo "Building into $TMP (key $KEY), log $LOG"
 
@@ -115,7 +118,7 @@ done
 # rcssserver: its own CMake files, Release (their default); installed into $TMP with an
 # $ORIGIN rpath so that bin/rcssserver finds lib/ after the folder is renamed.
 JOBS=${JOBS:-2}
-echo "rcssserver: cmake, make -j$JOBS (about 6 minutes on 2 cores)"
+echo "rcssserver: cmake, make -j$JOBS (3 to 6 minutes on 2 cores)"
 cmake -S "$TMP/src/$RCSSSERVER_DIR" -B "$TMP/build-rcssserver" \
   -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$TMP" -DCMAKE_INSTALL_LIBDIR=lib \
   -DCMAKE_INSTALL_RPATH='$ORIGIN/../lib' >> "$LOG" 2>&1 || { tail -30 "$LOG"; exit 1; }
@@ -169,5 +172,6 @@ chmod 755 "$TMP"
 [[ -e $DEST ]] && rm -rf "$DEST"   # an incomplete folder of this key (not ours: no build.json)
 mv -T "$TMP" "$DEST"            # rename(2): the folder appears complete or not at all
 trap - EXIT
+rm -f "$FAILED_LOG"
 echo "Built in ${SECONDS_ALL} s (rcssserver ${SERVER_SECONDS} s)."
 report

@@ -4,6 +4,9 @@ import os
 
 os.environ["MUJOCO_GL"] = "disable"
 
+import pathlib  # noqa: E402
+import subprocess  # noqa: E402
+
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
@@ -58,3 +61,23 @@ def command(env, player, kind, power=0.0, direction=0.0, neck=0.0, action=None):
   action["direction"][player] = direction
   action["neck"][player] = neck
   return action
+
+
+SERVER_BUILD = pathlib.Path(__file__).resolve().parents[1] / "server" / "build.sh"
+
+
+@pytest.fixture(scope="session")
+def server_bin():
+  """The folder with the real server's binaries: `KEEPAWAY_MJ_RCSS_BIN`, an existing build of
+  server/build.sh, or one it makes now (a few minutes, once per source and patch set) where
+  the tarballs are; else the test is skipped with the reason."""
+  if os.environ.get("KEEPAWAY_MJ_RCSS_BIN"):
+    return os.environ["KEEPAWAY_MJ_RCSS_BIN"]
+  where = subprocess.run(["bash", str(SERVER_BUILD), "--where"], capture_output=True, text=True)
+  if where.returncode == 0:
+    return where.stdout.strip().splitlines()[-1]
+  build = subprocess.run(["bash", str(SERVER_BUILD)], capture_output=True, text=True)
+  if build.returncode == 0:
+    return build.stdout.strip().splitlines()[-1]
+  pytest.skip("the real soccer server cannot be built here: "
+              f"{(build.stderr or build.stdout).strip()[-500:]}")

@@ -1,9 +1,9 @@
 """The real soccer server beside the project (server/): a short game of Always Hold.
 
 Needs the binaries of `bash server/build.sh` (rcssserver 19.0.0 and the keepaway framework's
-player, built from their tarballs outside the clone, about 7 minutes on 2 cores).  Skipped,
-with the reason, when they are not built; `KEEPAWAY_MJ_BUILD_SERVER=1` makes the test build
-them first.  Run only these with `pytest -m server`.
+player, built from their tarballs outside the clone): the `server_bin` fixture builds them on
+first use where the tarballs are (`../shared/rcss`), and skips with the reason elsewhere.
+Run only these with `pytest -m server`.
 """
 
 import json
@@ -18,29 +18,13 @@ from keepaway_mj.experiments import reference
 pytestmark = pytest.mark.server
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-BUILD = os.path.join(REPO, "server", "build.sh")
 RUN = os.path.join(REPO, "server", "run.py")
 
 
-def _bin_dir():
-  if os.environ.get("KEEPAWAY_MJ_RCSS_BIN"):
-    return os.environ["KEEPAWAY_MJ_RCSS_BIN"]
-  where = subprocess.run(["bash", BUILD, "--where"], capture_output=True, text=True)
-  if where.returncode == 0:
-    return where.stdout.strip().splitlines()[-1]
-  if os.environ.get("KEEPAWAY_MJ_BUILD_SERVER") == "1":
-    build = subprocess.run(["bash", BUILD], capture_output=True, text=True)
-    if build.returncode == 0:
-      return build.stdout.strip().splitlines()[-1]
-    pytest.skip(f"server/build.sh failed: {(build.stderr or build.stdout)[-500:]}")
-  pytest.skip(f"the soccer server is not built ({where.stderr.strip()}); "
-              "build it with `bash server/build.sh` or set KEEPAWAY_MJ_BUILD_SERVER=1")
-
-
 @pytest.fixture(scope="module")
-def hold_game(tmp_path_factory):
+def hold_game(tmp_path_factory, server_bin):
   """20 episodes of Always Hold with quantised vision in the server."""
-  bindir = _bin_dir()
+  bindir = server_bin
   out = tmp_path_factory.mktemp("server_hold")
   r = subprocess.run([sys.executable, RUN, "--policy", "hold", "--vision", "quantised",
                       "--episodes", "20", "--out", str(out), "--bin", bindir, "--timeout", "300"],

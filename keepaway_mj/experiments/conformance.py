@@ -12,6 +12,7 @@ played again, so an interrupted comparison resumes.
 
 import dataclasses
 import json
+import math
 import os
 import pathlib
 import platform
@@ -21,7 +22,7 @@ import time
 
 import numpy as np
 
-from keepaway_mj import atomic, kernels
+from keepaway_mj import atomic, kernels, params
 from keepaway_mj.configs import Config, option, seed_option
 from keepaway_mj.decisions.policies import POLICIES
 from keepaway_mj.experiments import benchmarks, reference, statistics
@@ -31,6 +32,7 @@ FRAMEWORK = {"hold": "hold", "random": "rand", "hand-2005": "hand"}
 VISIONS = {"quantised": "quantised", "full": "full"}       # ours -> the harness's --vision
 RUNNER = pathlib.Path(__file__).resolve().parents[2] / "server" / "run.py"
 SAME = 0.05          # Welch's p at or above which a row's verdict is "same"
+CYCLE_S = params.TIMING.cycle_s
 
 
 @dataclasses.dataclass(frozen=True)
@@ -95,15 +97,13 @@ def compare(ours: dict, server: dict) -> dict:
 
 def conditions(games: dict) -> dict:
   """Where and how both sides were measured."""
-  import dm_control
-  import mujoco
-  import numba
+  from importlib.metadata import version
   first = next(iter(games.values()))
   build = pathlib.Path(first["bin"]).parent / "build.json"
   return {"date": time.strftime("%Y-%m-%d %H:%M:%S %Z"), "machine": platform.platform(),
           "cores": os.cpu_count(), "load_average": os.getloadavg(),
-          "python": platform.python_version(), "mujoco": mujoco.__version__,
-          "dm_control": dm_control.__version__, "numba": numba.__version__,
+          "python": platform.python_version(),
+          **{name: version(name) for name in ("mujoco", "dm-control", "numba", "numpy")},
           "kernels_key": kernels.key(),
           "server_build": json.loads(build.read_text()) if build.is_file() else None,
           "server_command": first["server_command"],
@@ -186,17 +186,19 @@ def plot_histograms(result: dict, path) -> None:
   for ax, name in zip(axes[:, 0], names):
     both = result["durations_s"][name]
     top = np.percentile(np.concatenate([both["ours"], both["server"]]), 98)
-    bins = np.linspace(0, max(top, 1.0), 30)
+    # Bins of whole cycles (durations are multiples of 0.1 s), about 30 of them.
+    width = max(1, math.ceil(top / 30 / CYCLE_S)) * CYCLE_S
+    bins = np.arange(0.0, top + width, width)
     for side, color in (("ours", "tab:blue"), ("server", "tab:orange")):
       d = np.asarray(both[side])
-      ax.hist(np.minimum(d, bins[-1]), bins, histtype="step", color=color, linewidth=1.5,
-              density=True, label=f"{side}: mean {d.mean():.2f} s")
+      ax.hist(np.minimum(d, bins[-1] - width / 2), bins, histtype="step", color=color,
+              linewidth=1.5, density=True, label=f"{side}: mean {d.mean():.2f} s (dashed)")
       ax.axvline(d.mean(), color=color, linestyle="--", linewidth=1)
-    ax.set_title(POLICIES.label(name), fontsize=10)
+    ax.set_title(f"{POLICIES.label(name)} (the last bin holds those ≥ {bins[-2]:.1f} s)",
+                 fontsize=10)
     ax.set_ylabel("share per s")
     ax.legend(fontsize=8, frameon=False)
-  axes[-1, 0].set_xlabel(f"episode length (s); the last bin holds those ≥ {bins[-1]:.0f} s; "
-                         "dashed: the means")
+  axes[-1, 0].set_xlabel("episode length (s)")
   fig.suptitle(f"Ours and the real server, {result['config']['vision']} vision", fontsize=11)
   fig.tight_layout()
   with atomic.replacing(path, "wb") as f:

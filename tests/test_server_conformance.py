@@ -1,0 +1,82 @@
+"""Ours beside the real soccer server, run by `keepaway-mj conformance` and the server replay.
+
+Skipped, with the reason, where the server cannot be built (`server_bin` in conftest.py).
+The server is not seeded (it seeds itself from the clock), so its side differs from run to
+run; the bounds below hold for any run within its interval.
+"""
+
+import json
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+from keepaway_mj.experiments import conformance, server_replay
+
+pytestmark = pytest.mark.server
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+EPISODES = 300
+
+
+@pytest.fixture(scope="module")
+def quantised(server_bin, tmp_path_factory):
+  config = conformance.ConformanceConfig(policy=("hold", "random"), vision="quantised",
+                                         episodes=EPISODES, out=str(tmp_path_factory.mktemp("c")),
+                                         server_bin=server_bin, server_timeout=900.0)
+  return config, conformance.run(config)
+
+
+def overlap(row) -> bool:
+  """Whether ours and the server's 95% intervals overlap."""
+  o, s = row["ours"], row["server"]
+  return abs(o["mean_s"] - s["mean_s"]) <= o["ci95_s"] + s["ci95_s"]
+
+
+def test_always_hold_agrees_with_the_server(quantised):
+  # 2,000 episodes each (README): ours 2.88 ± 0.04 s, the server 2.89 ± 0.04 s.
+  _, result = quantised
+  row = result["rows"]["hold"]
+  assert row["ours"]["episodes"] == row["server"]["episodes"] == EPISODES
+  assert overlap(row), row
+
+
+def test_random_is_near_the_servers(quantised):
+  # Not yet within its interval: with quantised vision ours plays Random about 0.4 s (8%)
+  # shorter than the server (5.21 ± 0.07 s against 5.43–5.65 s, README); issue 22 tracks it.
+  # This bound catches a game that drifts further from the server's.
+  _, result = quantised
+  assert abs(result["rows"]["random"]["ours_over_server"] - 1) < 0.15, result["rows"]["random"]
+
+
+def test_conformance_writes_its_table_and_conditions(quantised):
+  config, result = quantised
+  out = pathlib.Path(config.out)
+  assert json.loads((out / "conformance.json").read_text())["rows"].keys() == {"hold", "random"}
+  table = (out / "conformance.md").read_text()
+  assert "Always Hold" in table and "Random" in table and "Welch p" in table
+  assert (out / "histograms.png").stat().st_size > 10_000
+  cond = result["conditions"]
+  assert sum(cond["rejected_commands"].values()) == 0
+  assert cond["server_build"]["key"] and cond["server_command"]
+
+
+@pytest.fixture(scope="module")
+def fresh_replay(server_bin, tmp_path_factory):
+  """Our team in the states of a game log the server makes now (fullstate, 2005 hand-coded)."""
+  out = tmp_path_factory.mktemp("log")
+  run = subprocess.run([sys.executable, str(ROOT / "server" / "run.py"), "--policy", "hand",
+                        "--vision", "full", "--episodes", "25", "--game-log", "--out", str(out),
+                        "--bin", server_bin, "--timeout", "900"], capture_output=True, text=True)
+  assert run.returncode == 0, run.stderr[-2000:]
+  data = server_replay.read_game_log(out / "keepaway.rcg", out / "keepaway.kwy", 20)
+  return server_replay.replay(data, "hand-2005")
+
+
+@pytest.mark.parametrize("skill,floor", [
+    ("keeper HoldBall", 0.99), ("keeper PassBall", 0.99), ("keeper GoToBall", 0.98),
+    ("keeper GetOpen", 0.95), ("taker GoToBall", 0.98)])
+def test_a_fresh_server_log_replays_as_the_shipped_extract(fresh_replay, skill, floor):
+  # The floors of tests/test_server_replay.py, on a log made by this build of the server.
+  cycles, share = fresh_replay["agreement"][skill]
+  assert cycles >= 200 and share >= floor, (skill, cycles, share)

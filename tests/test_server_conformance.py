@@ -13,6 +13,7 @@ import sys
 import pytest
 
 from keepaway_mj.experiments import conformance, server_replay
+from test_server_replay import AGREEMENT_FLOORS
 
 pytestmark = pytest.mark.server
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -73,10 +74,8 @@ def fresh_replay(server_bin, tmp_path_factory):
   return server_replay.replay(data, "hand-2005")
 
 
-@pytest.mark.parametrize("skill,floor", [
-    ("keeper HoldBall", 0.99), ("keeper PassBall", 0.99), ("keeper GoToBall", 0.98),
-    ("keeper GetOpen", 0.95), ("taker GoToBall", 0.98)])
+@pytest.mark.parametrize("skill,floor", AGREEMENT_FLOORS)
 def test_a_fresh_server_log_replays_as_the_shipped_extract(fresh_replay, skill, floor):
-  # The floors of tests/test_server_replay.py, on a log made by this build of the server.
+  # The shipped extract's floors, on a log made by this build of the server.
   cycles, share = fresh_replay["agreement"][skill]
   assert cycles >= 200 and share >= floor, (skill, cycles, share)

@@ -28,9 +28,11 @@ def replayed():
   return server_replay.replay(server_replay.load(EXTRACT), "hand-2005")
 
 
-@pytest.mark.parametrize("skill,floor", [
-    ("keeper HoldBall", 0.99), ("keeper PassBall", 0.99), ("keeper GoToBall", 0.98),
-    ("keeper GetOpen", 0.95), ("taker GoToBall", 0.98)])
+AGREEMENT_FLOORS = [("keeper HoldBall", 0.99), ("keeper PassBall", 0.99),
+                    ("keeper GoToBall", 0.98), ("keeper GetOpen", 0.95), ("taker GoToBall", 0.98)]
+
+
+@pytest.mark.parametrize("skill,floor", AGREEMENT_FLOORS)
 def test_our_players_send_the_framework_players_commands(replayed, skill, floor):
   cycles, share = replayed["agreement"][skill]
   assert cycles >= 200 and share >= floor, (skill, cycles, share)

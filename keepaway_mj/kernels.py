@@ -45,7 +45,7 @@ except ImportError:         # Windows: no inter-process lock; numba's file write
   fcntl = None
 
 PACKAGE = pathlib.Path(__file__).resolve().parent
-MARK = "from keepaway_mj.kernels import kernel"     # how a kernel file says it holds kernels
+DECORATED = re.compile(r"^@(?:kernels\.)?kernel\s*$", re.M)     # a kernel's decorator line
 PRUNE_DAYS = 14
 KEY_PATTERN = re.compile("[0-9a-f]{16}")     # what `key` returns: only such folders are pruned
 REPORT_EVERY_S = 5.0        # progress lines this often when stderr is not a terminal
@@ -86,7 +86,7 @@ def _imports(path: pathlib.Path) -> set[pathlib.Path]:
 @functools.cache
 def sources() -> tuple[pathlib.Path, ...]:
   """Every file that holds a kernel, and every package file those import, transitively."""
-  todo = [p for p in PACKAGE.rglob("*.py") if MARK in p.read_text(encoding="utf-8")]
+  todo = [p for p in PACKAGE.rglob("*.py") if DECORATED.search(p.read_text(encoding="utf-8"))]
   seen = set()
   while todo:
     path = todo.pop()
@@ -151,6 +151,7 @@ def prune(base: pathlib.Path, keep: pathlib.Path, days: float = PRUNE_DAYS) -> l
       if locked:
         shutil.rmtree(path, ignore_errors=True)
         removed.append(path)
+    path.with_name(path.name + ".lock").unlink(missing_ok=True)
   return removed
 
 

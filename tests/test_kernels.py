@@ -188,10 +188,19 @@ def test_the_cache_root_follows_the_environment(monkeypatch, tmp_path):
 
 
 def test_every_kernel_file_and_what_it_imports_is_in_the_key():
+  import importlib
+  import inspect
+  import pkgutil
+  found = set()
+  for module in pkgutil.walk_packages([str(PACKAGE)], "keepaway_mj."):
+    try:
+      loaded = importlib.import_module(module.name)
+    except ImportError:        # an optional extra's adapter
+      continue
+    found |= {pathlib.Path(inspect.getfile(v.py_func)) for v in vars(loaded).values()
+              if isinstance(v, kernels._Kernel)}
   names = {p.relative_to(PACKAGE).as_posix() for p in kernels.sources()}
-  kernel_files = {p.relative_to(PACKAGE).as_posix() for p in PACKAGE.rglob("*.py")
-                  if kernels.MARK in p.read_text()}
-  assert kernel_files <= names
+  assert len(found) > 15 and {p.relative_to(PACKAGE).as_posix() for p in found} <= names
   # params' numbers and the skills' command codes reach the kernels through imports
   assert {"params.py", "constants.py", "skills/__init__.py", "tilecoding/tiles.py"} <= names
   assert not any(n.startswith(("experiments/", "adapters/", "views/")) for n in names)

@@ -12,7 +12,7 @@
   keepaway-mj policy-eval --decision-steps 1100000 --out results/policy_eval
   keepaway-mj replay --policy hand --episodes 3 --rerun replay.rrd
   keepaway-mj conformance --vision quantised --episodes 500    # beside the real server
-  MUJOCO_GL=egl keepaway-mj replay --episodes 1 --video replay.gif
+  keepaway-mj replay --episodes 1 --video replay.gif   # headless too: EGL or OSMesa
 
 `python train.py ...` is the same command line from a clone.  A subcommand's flags are
 its config's fields (`keepaway_mj.configs.option`), so each default is the config's;

@@ -29,7 +29,7 @@ from keepaway_mj.experiments import benchmarks, reference, statistics
 
 # Our policy -> the framework player's -q policy that plays the same rule.
 FRAMEWORK = {"hold": "hold", "random": "rand", "hand-2005": "hand"}
-VISIONS = {"quantised": "quantised", "full": "full"}       # ours -> the harness's --vision
+VISIONS = ("quantised", "full")      # the visions both sides have, named alike
 RUNNER = pathlib.Path(__file__).resolve().parents[2] / "server" / "run.py"
 SAME = 0.05          # Welch's p at or above which a row's verdict is "same"
 CYCLE_S = params.TIMING.cycle_s
@@ -42,14 +42,14 @@ class ConformanceConfig(Config):
   policy: tuple[str, ...] = option((), "a policy to compare, repeatable (default: "
                                    f"{', '.join(FRAMEWORK)})", metavar="NAME")
   vision: str = option("quantised", "quantised: the server's sees; full: its fullstate "
-                       "(with our 'opp has it' patch)", choices=tuple(VISIONS))
+                       "(with our 'opp has it' patch)", choices=VISIONS)
   episodes: int = option(500, "episodes of each policy on each side", positive=True)
   seed: int = seed_option()
   out: str = option("results/conformance", "the results folder", path="folder")
   server_bin: str | None = option(None, "the folder with rcssserver and keepaway_player "
                                   "(default: server/build.sh's)", metavar="DIR")
-  server_timeout: float = option(3600.0, "wall-clock seconds one server game may take",
-                                 positive=True)
+  server_timeout: float | None = option(None, "wall-clock seconds one server game may take "
+                                        "(default: server/run.py's)", positive=True)
 
   def policies(self) -> tuple[str, ...]:
     return self.policy or tuple(FRAMEWORK)
@@ -74,8 +74,9 @@ def server_game(policy: str, config: ConformanceConfig, folder: pathlib.Path) ->
     if done.get("status") == "ok" and done.get("episodes") == config.episodes:
       return done
   command = [sys.executable, str(RUNNER), "--policy", FRAMEWORK[policy], "--vision",
-             VISIONS[config.vision], "--episodes", str(config.episodes), "--out", str(folder),
-             "--timeout", str(config.server_timeout)]
+             config.vision, "--episodes", str(config.episodes), "--out", str(folder)]
+  if config.server_timeout is not None:
+    command += ["--timeout", str(config.server_timeout)]
   if config.server_bin:
     command += ["--bin", config.server_bin]
   run = subprocess.run(command, capture_output=True, text=True)

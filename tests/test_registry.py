@@ -22,11 +22,27 @@ def test_a_registry_lists_in_order_and_names_the_known_choices():
 def test_every_listing_reads_the_registries():
   from keepaway_mj import cli
   from keepaway_mj.experiments import figure7
-  assert figure7.BENCHMARKS == ("hold", "random", "hand")
-  assert set(POLICIES) == {"hold", "random", "hand", "hand-2005"}
+  # Figure 7 draws what is tagged for it, the paper's three benchmarks among them.
+  assert figure7.BENCHMARKS == POLICIES.tagged("figure7")
+  assert {"hold", "random", "hand"} <= set(figure7.BENCHMARKS)
   assert "keepaway_4v3" in tasks.TASKS
   subcommands = cli.parser()._subparsers._group_actions[0].choices
   assert list(subcommands) == list(cli.EXPERIMENTS)
+  # Every flag that picks a policy, a taker strategy, a learner or a vision offers the
+  # whole registry, so a new entry needs no edit here or in the CLI.  (conformance offers
+  # what the real server's players can play, a subset it checks itself.)
+  from keepaway_mj.learning import LEARNERS
+  from keepaway_mj.skills.taker import TAKERS
+  from keepaway_mj.tasks.vision import VISIONS
+  registries = {"policy": POLICIES, "takers_strategy": TAKERS, "learner": LEARNERS,
+                "vision": VISIONS}
+  offered = {dest: 0 for dest in registries}
+  for name, sub in subcommands.items():
+    for a in sub._actions if name != "conformance" else ():
+      if a.dest in registries:
+        assert list(a.choices) == list(registries[a.dest]), (sub.prog, a.dest)
+        offered[a.dest] += 1
+  assert all(offered.values()), offered
 
 
 def test_derived_seeds_are_stable_and_distinct():
@@ -54,6 +70,6 @@ def test_a_policy_added_in_one_place_is_offered_and_evaluated_everywhere(monkeyp
   demo = cli.parser()._subparsers._group_actions[0].choices["demo"]
   assert "pass-first" in next(a for a in demo._actions if a.dest == "policy").choices
   results = benchmarks.run(benchmarks.BenchmarksConfig(episodes=3, out=str(tmp_path)))
-  assert list(results) == ["hold", "random", "hand", "hand-2005", "pass-first"]
+  assert list(results) == list(POLICIES) and list(results)[-1] == "pass-first"
   # Passing at once is not holding: it plays another game than Always Hold.
   assert results["pass-first"]["durations_s"] != results["hold"]["durations_s"]

@@ -512,7 +512,8 @@ def test_the_2001_takers_both_go_to_the_ball():
 
 
 def test_taker_strategies_are_registered_and_chosen_by_name():
-  assert list(taker.TAKERS) == ["paper-2001", "framework-2005"]
+  # The framework's own takers are the default; the paper's are offered beside them.
+  assert {"paper-2001", "framework-2005"} <= set(taker.TAKERS)
   assert taker.DEFAULT == "framework-2005"
   # `play` dispatches each number to the strategy registered in that place.
   env = taker_situation()

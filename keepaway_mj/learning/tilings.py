@@ -7,10 +7,9 @@ For other team sizes the widths extend the 3v2 pattern (nearest ones finer).
 """
 
 from keepaway_mj.decisions import state_variables
-from keepaway_mj.tilecoding import Group, TileCoder
+from keepaway_mj.tilecoding import DEFAULT_MEMORY, Group, TileCoder
 
 PRESETS = ("2001", "2005")
-DEFAULT_MEMORY = 2 ** 16
 
 
 def widths(keepers: int, takers: int) -> list[float]:

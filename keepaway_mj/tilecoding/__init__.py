@@ -21,6 +21,7 @@ approximator at a state's active tiles, `update(weights, tiles, delta)` adds del
 to each (repeated indices count twice, as `np.add.at` does).
 """
 
-from keepaway_mj.tilecoding.tiles import Group, TileCoder, tiles_into, update, values
+from keepaway_mj.tilecoding.tiles import (DEFAULT_MEMORY, Group, TileCoder, tiles_into, update,
+                                          values)
 
-__all__ = ["Group", "TileCoder", "tiles_into", "update", "values"]
+__all__ = ["DEFAULT_MEMORY", "Group", "TileCoder", "tiles_into", "update", "values"]

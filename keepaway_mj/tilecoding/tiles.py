@@ -87,10 +87,13 @@ def update(weights, tiles, delta):
     weights[tiles[k]] += delta
 
 
+DEFAULT_MEMORY = 2 ** 16      # hashed weights, per action in the keepaway learners
+
+
 class TileCoder:
   """Hashed tile coding of `n_variables`-dimensional states into `memory` weights."""
 
-  def __init__(self, groups, n_variables: int, memory: int = 2 ** 16):
+  def __init__(self, groups, n_variables: int, memory: int = DEFAULT_MEMORY):
     groups = list(groups)
     if not groups:
       raise ValueError("a tile coder needs at least one group of tilings")

@@ -262,7 +262,7 @@ class Team:
 
   def __init__(self, keepers: int, takers: int, region: float, policy,
                takers_strategy: str = taker.DEFAULT):
-    self.keepers, self.takers, self.policy = keepers, takers, policy
+    self.keepers, self.takers, self.region, self.policy = keepers, takers, region, policy
     self.takers_strategy = takers_strategy
     self._takers = taker.number(takers_strategy)
     players = keepers + takers
@@ -278,6 +278,22 @@ class Team:
     self._forget_chases()
     self.action = {"command": m["command"], "power": m["power"], "direction": m["direction"],
                    "neck": m["neck"]}
+
+  def __getstate__(self):
+    # Its arrays are views into two records, which a copy (pickle, deepcopy) would part
+    # from them; the copy rebuilds them on its own records, in the shared dtypes.
+    state = dict(args=(self.keepers, self.takers, self.region, self.policy,
+                       self.takers_strategy), memory=self.memory, world=self.world.record)
+    if hasattr(self, "_heading"):
+      state.update(heading=self._heading, neck=self._neck)
+    return state
+
+  def __setstate__(self, state) -> None:
+    self.__init__(*state["args"])
+    self.memory[...] = state["memory"]
+    self.world.record[...] = state["world"]
+    if "heading" in state:
+      self._heading, self._neck = state["heading"], state["neck"]
 
   def reset(self) -> None:
     """Forgets any pass under way and every belief, for a new episode."""

@@ -1,0 +1,170 @@
+"""The keepers as agents at the paper's decision level: a PettingZoo `ParallelEnv`.
+
+Needs the optional extra: `pip install keepaway-mj[pettingzoo]`.  `aec_env(...)` gives
+the same game as an `AECEnv`, through PettingZoo's `parallel_to_aec`.
+
+Agents: keeper_0 .. keeper_{K-1}, the forwards.  The skills play everything else, as in
+the gymnasium env (`keepaway_mj.adapters.gym_env`): GetOpen, GoToBall, the pass under way
+and the takers.  A step lasts from one cycle in which some keeper can kick the ball (a
+decision step) to the next, or to the episode's end.
+
+Action: Discrete(K) per keeper: 0 = HoldBall, k = PassBall to its k-th nearest teammate.
+Every live agent sends one each step; only the deciding keepers' are carried out
+(`infos[agent]["deciding"]`; usually one keeper, two when both can kick the ball).
+
+Observation: the agent's own 4K + 2T − 3 state variables, from its own beliefs and with
+itself as K1 (distances in metres, then angles in degrees), clipped to [0, 2·region] and
+[0, 180] as in the gymnasium env.  At the end, each agent's view of the final state.
+
+Reward: the simulated seconds the step lasted, for every keeper that has decided in this
+episode (0 before its first decision).  A keeper's rewards from one of its decisions to
+its next, or to the episode's end, add up to the SMDP time between them: the reward of
+the paper's learners, who all see the episode's end.
+
+Episode end: every keeper terminates when the ball is taken or goes out and truncates at
+the time limit; they leave `agents` together.  An episode that ends before any keeper's
+first decision (the ball out untouched) is played through by `reset`; its infos'
+`skipped` lists those episodes' (cycles, reason).
+
+Infos: `deciding` (bool), `cycles` (int, since the episode began), `end_reason` (str: ""
+in play, then "taken", "out" or "time"); after `reset` also `skipped`.
+
+Arguments: keepers, takers, region (m), vision ("full", "limited", "quantised"), noise,
+time_limit (s; inf by default, as the paper's episodes), render_mode (None or
+"rgb_array": the overhead camera, needs MUJOCO_GL=egl or osmesa), takers_strategy (a
+name in `keepaway_mj.skills.taker.TAKERS`).
+
+Version history: v0, the first.
+"""
+
+import functools
+import math
+import numbers
+from collections.abc import Mapping
+
+import gymnasium
+import numpy as np
+from pettingzoo import ParallelEnv
+from pettingzoo.utils.conversions import parallel_to_aec
+
+from keepaway_mj import params
+from keepaway_mj.adapters.decision_game import DecisionGame, check_seed
+from keepaway_mj.skills import taker
+from keepaway_mj.views import frames
+
+
+class KeepersParallelEnv(ParallelEnv):
+  """The keepers of the keepaway task as PettingZoo agents at their decision steps."""
+
+  metadata = {"name": "keepaway_keepers_v0", "render_modes": ["rgb_array"],
+              "render_fps": frames.FPS}
+
+  def __init__(self, keepers: int = 3, takers: int = 2, region: float = params.COACH.region,
+               vision: str = "full", noise: bool = True, time_limit: float = math.inf,
+               render_mode=None, takers_strategy: str = taker.DEFAULT):
+    if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+      raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, "
+                       f"got {render_mode!r}")
+    self.render_mode = render_mode
+    self._game = DecisionGame(keepers, takers, region, vision, noise, time_limit,
+                              takers_strategy)
+    self.possible_agents = [f"keeper_{i}" for i in range(self._game.keepers)]
+    self.observation_names = self._game.names
+    self.agents = []
+    self._camera = frames.FieldCamera()
+
+  @functools.lru_cache(maxsize=None)
+  def observation_space(self, agent):
+    return self._game.space
+
+  @functools.lru_cache(maxsize=None)
+  def action_space(self, agent):
+    return gymnasium.spaces.Discrete(self._game.keepers)
+
+  def reset(self, seed=None, options=None):
+    seed = check_seed(seed)
+    if seed is not None:
+      self._game.reseed(seed)
+    self.agents = list(self.possible_agents)
+    self._decided = set()
+    forward, state, cycle, skipped = self._game.start()
+    observations, infos = self._observe(forward, state, cycle)
+    for info in infos.values():
+      info["skipped"] = skipped
+    return observations, infos
+
+  def _observe(self, forward, state, cycle):
+    """Everyone's observation and info at the decision of `forward` (the cycle's first)."""
+    self._cycle, self._deciding = cycle, self._game.deciding()
+    assert self._deciding[0] == forward, (self._deciding, forward)
+    observations = {a: state if i == forward else self._game.state_of(i)
+                    for i, a in enumerate(self.possible_agents)}
+    infos = {a: {"deciding": i in self._deciding, "cycles": cycle, "end_reason": ""}
+             for i, a in enumerate(self.possible_agents)}
+    return observations, infos
+
+  def _check(self, actions) -> None:
+    """ValueError naming what is wrong with `actions`, before any is carried out."""
+    if not isinstance(actions, Mapping):
+      raise ValueError(f"actions must be a dict from agent name to its action, got "
+                       f"{type(actions).__name__}")
+    unknown = sorted(map(str, set(actions) - set(self.agents)))
+    if unknown:
+      raise ValueError(f"actions for unknown or finished agents {unknown}; live: {self.agents}")
+    missing = [a for a in self.agents if a not in actions]
+    if missing:
+      raise ValueError(f"no action for {missing}; every live agent sends one each step")
+    for agent in self.agents:
+      a = actions[agent]
+      a = a.item() if type(a) is np.ndarray and a.shape == () else a    # a masked one is refused
+      if isinstance(a, (bool, np.bool_)) or not isinstance(a, numbers.Integral) or not (
+          0 <= a < self._game.keepers):
+        raise ValueError(f"{agent}: an action must be an integer 0 (hold) .. "
+                         f"{self._game.keepers - 1} (pass to the k-th nearest teammate), "
+                         f"got {actions[agent]!r}")
+
+  def step(self, actions):
+    if not self.agents:
+      raise RuntimeError("the episode is over: call reset()")
+    self._check(actions)
+    start = self._cycle
+    for forward in self._deciding:
+      self._decided.add(forward)
+      after = self._game.send(int(actions[self.possible_agents[forward]]))
+      if after is None or after[2] != start:
+        break       # the episode's end, or the next decision cycle
+    elapsed = ((after[2] if after else self._game.cycle) - start) * params.TIMING.cycle_s
+    rewards = {a: elapsed if i in self._decided else 0.0
+               for i, a in enumerate(self.possible_agents)}
+    if after is None:
+      reason = self._game.end.reason
+      observations = {a: self._game.state_of(i) for i, a in enumerate(self.possible_agents)}
+      infos = {a: {"deciding": False, "cycles": self._game.cycle, "end_reason": reason}
+               for a in self.agents}
+      terminations = {a: reason != "time" for a in self.agents}
+      truncations = {a: reason == "time" for a in self.agents}
+      self.agents = []
+      return observations, rewards, terminations, truncations, infos
+    observations, infos = self._observe(*after)
+    nothing = {a: False for a in self.agents}
+    return observations, rewards, nothing, dict(nothing), infos
+
+  def render(self):
+    """The field now, as an (H, W, 3) uint8 frame, for render_mode="rgb_array"."""
+    if self.render_mode is None:
+      gymnasium.logger.warn('render() without a render_mode: pass render_mode="rgb_array"')
+      return None
+    return self._camera(self._game.env.physics)
+
+  def close(self):
+    self._camera.close()
+
+
+def parallel_env(**kwargs) -> KeepersParallelEnv:
+  """The keepers at their decision steps as a `ParallelEnv` (arguments as the class's)."""
+  return KeepersParallelEnv(**kwargs)
+
+
+def aec_env(**kwargs):
+  """The same game as an `AECEnv`: each keeper in turn sends its action for the step."""
+  return parallel_to_aec(KeepersParallelEnv(**kwargs))

@@ -40,7 +40,6 @@ Version history: v0, the first.
 import functools
 import math
 import numbers
-from collections.abc import Mapping
 
 import gymnasium
 import numpy as np
@@ -48,6 +47,7 @@ from pettingzoo import ParallelEnv
 from pettingzoo.utils.conversions import parallel_to_aec
 
 from keepaway_mj import params
+from keepaway_mj.adapters.agents import check_agents
 from keepaway_mj.adapters.decision_game import DecisionGame, check_seed
 from keepaway_mj.skills import taker
 from keepaway_mj.views import frames
@@ -105,15 +105,7 @@ class KeepersParallelEnv(ParallelEnv):
 
   def _check(self, actions) -> None:
     """ValueError naming what is wrong with `actions`, before any is carried out."""
-    if not isinstance(actions, Mapping):
-      raise ValueError(f"actions must be a dict from agent name to its action, got "
-                       f"{type(actions).__name__}")
-    unknown = sorted(map(str, set(actions) - set(self.agents)))
-    if unknown:
-      raise ValueError(f"actions for unknown or finished agents {unknown}; live: {self.agents}")
-    missing = [a for a in self.agents if a not in actions]
-    if missing:
-      raise ValueError(f"no action for {missing}; every live agent sends one each step")
+    check_agents(actions, self.agents, "each step")
     for agent in self.agents:
       a = actions[agent]
       a = a.item() if type(a) is np.ndarray and a.shape == () else a    # a masked one is refused

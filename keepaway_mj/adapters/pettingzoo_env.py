@@ -24,6 +24,7 @@ import numpy as np
 from pettingzoo import ParallelEnv
 
 from keepaway_mj import params, tasks
+from keepaway_mj.adapters.agents import check_agents
 from keepaway_mj.tasks.keepaway import ACTION_FIELDS
 from keepaway_mj.views import frames
 
@@ -93,15 +94,7 @@ class KeepawayParallelEnv(ParallelEnv):
 
   def _fill(self, actions) -> None:
     """Copies each agent's dict into the task's action arrays; raises ValueError naming it."""
-    if not isinstance(actions, Mapping):
-      raise ValueError(f"actions must be a dict from agent name to its action dict, got "
-                       f"{type(actions).__name__}")
-    unknown = sorted(map(str, set(actions) - set(self.agents)))
-    if unknown:
-      raise ValueError(f"actions for unknown or finished agents {unknown}; live: {self.agents}")
-    missing = [a for a in self.agents if a not in actions]
-    if missing:
-      raise ValueError(f"no action for {missing}; every live agent acts every cycle")
+    check_agents(actions, self.agents, "every cycle")
     for i, agent in enumerate(self.possible_agents):
       act = actions[agent]
       if not isinstance(act, Mapping) or set(act) != set(ACTION_FIELDS):

@@ -53,7 +53,7 @@ def gl(tmp_path_factory):
 
 
 def test_the_readme_shows_every_standard_tool():
-  assert set(BLOCKS) == {"vector", "sb3", "sb3_gymnasium", "record_video", "supersuit"}
+  assert set(BLOCKS) == {"vector", "sb3", "sb3_gymnasium", "record_video", "supersuit", "keepers"}
 
 
 @pytest.mark.parametrize("mode", ["async", "sync"])
@@ -89,6 +89,14 @@ def test_readme_make_vec_env_through_gymnasium_alone():
       returns[i], ends = 0.0, ends + 1
     reset_next = done
   envs.close()
+
+
+def test_readme_keepers_as_agents():
+  needs("pettingzoo")
+  scope = run_block("keepers")
+  assert scope["env"].agents == [] and set(scope["rewards"]) == {"keeper_0", "keeper_1",
+                                                                  "keeper_2"}
+  assert all(scope["terminations"].values()) or all(scope["truncations"].values())
 
 
 def test_readme_supersuit_on_the_pettingzoo_env():

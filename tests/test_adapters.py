@@ -221,3 +221,25 @@ def test_the_takers_strategy_is_chosen_by_name():
       .takers_strategy == "paper-2001"
   with pytest.raises(ValueError, match="unknown taker strategy"):
     KeepawayEnv(takers_strategy="zone")
+
+
+def test_a_gymnasium_env_copied_between_episodes_plays_on_alike():
+  # The team's arrays are views into one record; a copy that parted them stood still forever.
+  import copy
+  env = KeepawayEnv()
+  env.reset(seed=0)
+  while not any(env.step(0)[2:4]):
+    pass
+  twin = copy.deepcopy(env)
+  runs = []
+  for e in (env, twin):
+    obs, info = e.reset()
+    run = [(obs, info["cycles"])]
+    done = False
+    while not done:
+      obs, reward, terminated, truncated, info = e.step(1)
+      run.append((obs, info["cycles"]))
+      done = terminated or truncated
+    runs.append(run)
+  assert len(runs[0]) == len(runs[1]) > 1
+  assert all(np.array_equal(a, b) and c == d for (a, c), (b, d) in zip(*runs))

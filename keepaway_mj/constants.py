@@ -86,6 +86,17 @@ class Constants(NamedTuple):
   pitch_half_length: float
   pitch_half_width: float
   intercept_settle: float
+  intercept_coast_cycles: int
+  intercept_backward_cycles: int
+  intercept_window: int
+  intercept_keep_distance: float
+  intercept_keep_speed: float
+  intercept_keep_margin: float
+  intercept_safe_margin: float
+  intercept_safe_window: int
+  intercept_switch_cycles: int
+  intercept_forget_cycles: int
+  reach_margin_share: float
   close_intercept_cycles: int
   close_margin_share: float
   close_dash_fraction: float

@@ -159,6 +159,18 @@ class Framework:
   intercept_line_factor: float = 0.9    # × kickable radius: a point this close to the body line needs no turn
   intercept_backward_range: float = 2.5  # m: dash backward to a point this close behind
   intercept_settle: float = 0.5         # m: coasting this near the interception point, turn to 0°
+  intercept_coast_cycles: int = 4       # the body line runs through the coast point of at most this many cycles
+  intercept_backward_cycles: int = 4    # fewer cycles to go than this: a close point may be run to backward
+  # predictCommandToInterceptBall's choice among the interceptions it finds.
+  intercept_window: int = 20            # cycles searched past the first interception
+  intercept_keep_distance: float = 1.0  # m: last cycle's point is kept for a ball position this near it ...
+  intercept_keep_speed: float = 0.6     # m/cycle: ... while the ball moves faster than this ...
+  intercept_keep_margin: float = 0.7    # × kickable radius: ... and is reached there this near
+  intercept_safe_margin: float = 0.5    # × kickable radius: a later point is safer until one is reached this near
+  intercept_safe_window: int = 3        # cycles after the first (or kept) interception a safer point may come
+  intercept_switch_cycles: int = 2      # the kept point gives way to a safest point more than this many cycles later
+  intercept_forget_cycles: int = 2      # the kept point is forgotten after this many cycles without a search
+  reach_margin_share: float = 0.1       # ours: × kickable margin kept in hand when judging who reaches the ball
   hold_range_near: float = 10.0         # the body-line tolerance doubles beyond this distance ...
   hold_range_far: float = 20.0          # ... and triples beyond this one
   mark_fraction: float = 0.3            # a marking taker stands this far from its keeper toward the ball

@@ -7,6 +7,10 @@ import math
 
 from keepaway_mj.kernels import kernel
 
+# The body commands, as the task's action takes them and the skills' command rows hold them.
+NONE, DASH, TURN, KICK = 0, 1, 2, 3
+COMMANDS = ("none", "dash", "turn", "kick")
+
 
 @kernel
 def wrap_angle(a):
@@ -21,6 +25,12 @@ def clip_norm(x, y, limit):
   if norm <= limit:
     return x, y
   return x * limit / norm, y * limit / norm
+
+
+@kernel
+def turn_angle(moment, speed, inertia):
+  """The server's turn law: radians a turn of `moment` radians gives at stored speed `speed`."""
+  return moment / (1.0 + inertia * speed)
 
 
 @kernel

@@ -49,11 +49,12 @@ def edit(path: pathlib.Path, old: str, new: str) -> None:
 
 
 KICK_GAIN = """
+import numpy as np
 from keepaway_mj import constants, kernels
 from keepaway_mj.skills import kicking
 c = constants.make(20.0)[0]
-# the ball 0.5 m straight ahead: f = 1 - 0.25 * (0.5 - touch) / margin
-print(kicking.kick_gain(0.0, 0.0, 0.0, 0.5, 0.0, c), kernels.compiled())
+# the ball 0.5 m straight ahead of object 1: f = 1 - 0.25 * (0.5 - touch) / margin
+print(kicking.kick_gain(1, np.array([[0.5, 0.0], [0.0, 0.0]]), 0.0, c), kernels.compiled())
 """
 
 

@@ -17,11 +17,13 @@ from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.experiments.runner import Recorder, Runner
 from keepaway_mj.skills import FACE_BALL, GOTOBALL, HOLD, taker
 from keepaway_mj.skills.getopen import congestion, get_open, get_open_command, pass_blocked
-from keepaway_mj.skills.gotoball import (KEEPERS_FORWARD, TAKERS_FORWARD, ball_after, go_to_ball,
-                                         intercept, intercept_ball, intercept_close)
+from keepaway_mj.skills.close_interception import intercept_close
+from keepaway_mj.skills.gotoball import KEEPERS_FORWARD, TAKERS_FORWARD, go_to_ball
 from keepaway_mj.skills.holdball import hold_ball
+from keepaway_mj.skills.interception import intercept, intercept_ball
 from keepaway_mj.skills.kicking import freeze_ball, kick_to_spot
 from keepaway_mj.skills.look import neck_toward
+from keepaway_mj.skills.motion import ball_after
 from keepaway_mj.skills.movement import move_to
 from keepaway_mj.skills.passball import pass_ball, pass_speed
 
@@ -45,6 +47,18 @@ def field(ball, me, ball_v=(0.0, 0.0), me_v=(0.0, 0.0), heading=0.0, noise=False
   velocities[0], velocities[1] = ball_v, me_v
   place(env, positions, velocities, np.r_[heading, np.zeros(4)], np.zeros(5))
   return env
+
+
+def beliefs(ball, me, ball_v=(0.0, 0.0), me_v=(0.0, 0.0), others=FAR):
+  """`field`'s situation as exact belief arrays (pos, vel): the ball, keeper 0 (object `ME`),
+  everyone else."""
+  pos = np.vstack([ball, me, others]).astype(float)
+  vel = np.zeros_like(pos)
+  vel[0], vel[1] = ball_v, me_v
+  return pos, vel
+
+
+ME = 1            # keeper 0's object index
 
 
 def true_state(env):
@@ -71,7 +85,8 @@ def test_ball_prediction_matches_the_simulated_ball():
 def test_a_kick_to_a_spot_lands_there_next_cycle(ball, target):
   env = field(ball, [0.0, 0.0], heading=0.4)
   out = np.zeros(4)
-  need = kick_to_spot(0.0, 0.0, 0.4, ball[0], ball[1], 0.0, 0.0, target[0], target[1], C, out)
+  pos, vel = beliefs(ball, [0.0, 0.0])
+  need = kick_to_spot(ME, pos, vel, 0.4, target[0], target[1], C, out)
   assert 0.0 < need <= 1.0 and out[0] == KICK
   send(env, 0, out)
   np.testing.assert_allclose(env.physics.positions()[0], target, atol=1e-9)
@@ -83,7 +98,8 @@ def test_a_pass_leaves_at_pass_speed_and_arrives_at_1_2_m_per_cycle(distance):
   # at 1.2 m/cycle just as it has covered D.  -10: a pass straight back through the body.
   env = field([0.7, 0.0], [0.0, 0.0])
   out = np.zeros(4)
-  assert pass_ball(0.0, 0.0, 0.0, 0.0, 0.0, 0.7, 0.0, 0.0, 0.0, distance, 0.0, False, C, out)
+  pos, vel = beliefs([0.7, 0.0], [0.0, 0.0], others=[[distance, 0.0]])
+  assert pass_ball(ME, pos, vel, 0.0, 2, False, C, out)
   v0 = pass_speed(abs(distance - 0.7), C)
   assert v0 == pytest.approx(1.2 + abs(distance - 0.7) * 0.06)
   send(env, 0, out)
@@ -114,8 +130,9 @@ def test_a_pass_from_a_weak_spot_first_brings_the_ball_in_front_then_arrives():
     pos, vel, head = true_state(env)
     if np.hypot(*(pos[0] - pos[1])) > KICKABLE:
       break
-    sent.append(pass_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], pos[0, 0],
-                          pos[0, 1], vel[0, 0], vel[0, 1], target[0], target[1], False, C, out))
+    with_target = np.vstack([pos, target])          # the pass goes to object 6, the target
+    sent.append(pass_ball(ME, with_target, np.vstack([vel, [0.0, 0.0]]), head[0], 6, False, C,
+                          out))
     kicks += out[0] == KICK
     send(env, 0, out)
   assert sent[0] is False and sent[-1] is True and kicks >= 2
@@ -143,13 +160,12 @@ INTERCEPTIONS = [  # me, heading, ball, ball velocity, my velocity
 @pytest.mark.parametrize("me,heading,ball,ball_v,me_v", INTERCEPTIONS)
 def test_interception_time_is_what_the_players_own_commands_take(me, heading, ball, ball_v, me_v):
   # "Who gets there first" (`intercept`): the time is the ball's, within the reach radius.
-  t, x, y = intercept(me[0], me[1], me_v[0], me_v[1], heading, ball[0], ball[1], ball_v[0],
-                      ball_v[1], C)
+  pos, vel = beliefs(ball, me, ball_v, me_v)
+  t, x, y = intercept(ME, pos, vel, heading, C)
   assert t <= C["intercept_horizon"]
   np.testing.assert_allclose((x, y), ball_after(*ball, *ball_v, t, C), atol=1e-12)
   # GoToBall's own choice (`intercept_ball`) is reached when it says, following its commands.
-  n, x, y = intercept_ball(me[0], me[1], me_v[0], me_v[1], heading, ball[0], ball[1], ball_v[0],
-                           ball_v[1], fresh_chase(), C)
+  n, x, y = intercept_ball(ME, pos, vel, heading, fresh_chase(), C)
   assert n <= C["intercept_horizon"] and abs(n - t) <= 2, (n, t)
   np.testing.assert_allclose((x, y), ball_after(*ball, *ball_v, n, C), atol=1e-12)
   env = field(ball, me, ball_v, me_v, heading)
@@ -159,8 +175,7 @@ def test_interception_time_is_what_the_players_own_commands_take(me, heading, ba
     if np.hypot(*(pos[0] - pos[1])) < KICKABLE:
       break
     chase[2] += 1.0
-    go_to_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], pos[0, 0], pos[0, 1],
-               vel[0, 0], vel[0, 1], KEEPERS_FORWARD, math.inf, chase, C, out)
+    go_to_ball(ME, pos, vel, head[0], KEEPERS_FORWARD, math.inf, chase, C, out)
     assert out[0] in (DASH, TURN)
     send(env, 0, out)
   assert abs(cycles - n) <= 1, (cycles, n)
@@ -175,26 +190,25 @@ def test_interception_keeps_last_cycles_point():
   env = field(ball, me, ball_v, heading=-math.pi / 2)
   chase, out = fresh_chase(), np.zeros(4)
   pos, vel, head = true_state(env)
-  n = go_to_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], *pos[0], *vel[0],
-                 KEEPERS_FORWARD, math.inf, chase, C, out)
+  n = go_to_ball(ME, pos, vel, head[0], KEEPERS_FORWARD, math.inf, chase, C, out)
   old = chase[:2].copy()
   np.testing.assert_allclose(old, ball_after(*ball, *ball_v, n, C))
   assert chase[2] == 0.0
   send(env, 0, out)
   pos, vel, head = true_state(env)
   chase[2] = 1.0
-  n2, x2, y2 = intercept_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], *pos[0],
-                              *vel[0], chase, C)
+  n2, x2, y2 = intercept_ball(ME, pos, vel, head[0], chase, C)
   assert math.hypot(x2 - old[0], y2 - old[1]) < 1.0
   assert n2 == n - 1
   chase[:2], chase[2] = (50.0, 50.0), 3.0      # a stale point: it must not count
-  intercept_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], *pos[0], *vel[0], chase, C)
+  intercept_ball(ME, pos, vel, head[0], chase, C)
   assert chase[2] == 0.0 and chase[0] != 50.0
 
 
 def test_interception_past_the_horizon_says_so():
   # A fast ball running away from a player 15 m behind it.
-  t, x, y = intercept(-15.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.5, 0.0, C)
+  pos, vel = beliefs([0.0, 0.0], [-15.0, 0.0], ball_v=[2.5, 0.0])
+  t, x, y = intercept(ME, pos, vel, 0.0, C)
   assert t == C["intercept_horizon"] + 1
   np.testing.assert_allclose((x, y), ball_after(0.0, 0.0, 2.5, 0.0, t - 1, C))
 
@@ -207,8 +221,8 @@ CLOSE_DASH, CLOSE_TURN = 0.95 * KICKABLE, 0.8 * KICKABLE
 
 def close_command(ball, ball_v, me, me_v, heading, forward=KEEPERS_FORWARD, opp=math.inf):
   out = np.zeros(4)
-  has = intercept_close(me[0], me[1], me_v[0], me_v[1], heading, ball[0], ball[1], ball_v[0],
-                        ball_v[1], forward, opp, C, out)
+  pos, vel = beliefs(ball, me, ball_v, me_v)
+  has = intercept_close(ME, pos, vel, heading, forward, opp, C, out)
   return has, out
 
 
@@ -222,8 +236,8 @@ def test_intercept_close_dashes_to_a_ball_one_dash_away():
   assert has and out[0] == DASH and out[1] == pytest.approx(1.0)
   # GoToBall sends it: the interception is fewer than 3 cycles away.
   row = np.zeros(4)
-  t = go_to_ball(*me, 0.0, 0.0, 0.0, *ball, *ball_v, KEEPERS_FORWARD, math.inf, fresh_chase(), C,
-                 row)
+  pos, vel = beliefs(ball, me, ball_v)
+  t = go_to_ball(ME, pos, vel, 0.0, KEEPERS_FORWARD, math.inf, fresh_chase(), C, row)
   assert t < 3
   np.testing.assert_array_equal(row, out)
   env = field(ball, me, ball_v)
@@ -371,8 +385,7 @@ def test_holdball_keeps_the_ball_kickable_with_no_opponent_near():
   for _ in range(100):
     pos, vel, head = true_state(env)
     assert np.hypot(*(pos[0] - pos[1])) <= KICKABLE
-    hold_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], pos[0, 0], pos[0, 1],
-              vel[0, 0], vel[0, 1], pos[5, 0], pos[5, 1], C["hold_distance"], C["hold_ratio"],
+    hold_ball(ME, pos, vel, head[0], 5, math.nan, C["hold_distance"], C["hold_ratio"],
               C["pitch_half_length"], C, out)
     commands.append(out[0])
     send(env, 0, out)
@@ -394,8 +407,8 @@ def test_holdball_moves_a_resting_ball_that_one_kick_cannot_place():
   for t in range(3):
     pos, vel, head = true_state(env)
     assert np.hypot(*(pos[0] - pos[1])) <= KICKABLE
-    hold_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], pos[0, 0], pos[0, 1],
-              vel[0, 0], vel[0, 1], pos[5, 0], pos[5, 1], C["hold_distance"], C["hold_ratio"], C["pitch_half_length"], C, out)
+    hold_ball(ME, pos, vel, head[0], 5, math.nan, C["hold_distance"], C["hold_ratio"],
+              C["pitch_half_length"], C, out)
     if t == 0:
       assert out[0] == KICK and out[1] == 1.0
     send(env, 0, out)
@@ -409,7 +422,8 @@ def test_a_freeze_that_would_leave_the_ball_behind_kicks_it_toward_the_body():
   # where the body will be.
   env = field([0.8, 0.0], [0.0, 0.0], ball_v=[0.3, 0.0], me_v=[-0.4, 0.0])
   out = np.zeros(4)
-  freeze_ball(0.0, 0.0, -0.4, 0.0, 0.0, 0.8, 0.0, 0.3, 0.0, C, out)
+  pos, vel = beliefs([0.8, 0.0], [0.0, 0.0], ball_v=[0.3, 0.0], me_v=[-0.4, 0.0])
+  freeze_ball(ME, pos, vel, 0.0, C, out)
   assert out[0] == KICK
   send(env, 0, out)
   pos = env.physics.positions()
@@ -421,7 +435,9 @@ def test_holdball_puts_the_ball_on_the_far_side_of_the_opponent_in_one_kick():
   others = [[3.0, 0.0], [-14.0, 19.0], [14.0, 19.0], [19.0, 19.0]]   # keeper 1 plays the opponent
   env = field([0.6, 0.3], [0.0, 0.0], others=others)
   out = np.zeros(4)
-  hold_ball(0.0, 0.0, 0.0, 0.0, 0.0, 0.6, 0.3, 0.0, 0.0, 3.0, 0.0, C["hold_distance"], C["hold_ratio"], C["pitch_half_length"], C, out)
+  pos, vel = beliefs([0.6, 0.3], [0.0, 0.0], others=others)
+  hold_ball(ME, pos, vel, 0.0, 2, math.nan, C["hold_distance"], C["hold_ratio"],
+            C["pitch_half_length"], C, out)
   assert out[0] == KICK
   send(env, 0, out)
   np.testing.assert_allclose(env.physics.positions()[0], [-C["hold_distance"], 0.0], atol=1e-9)
@@ -430,8 +446,8 @@ def test_holdball_puts_the_ball_on_the_far_side_of_the_opponent_in_one_kick():
   commands = []
   for _ in range(2):
     pos, vel, head = true_state(env)
-    hold_ball(pos[1, 0], pos[1, 1], vel[1, 0], vel[1, 1], head[0], pos[0, 0], pos[0, 1],
-              vel[0, 0], vel[0, 1], 3.0, 0.0, C["hold_distance"], C["hold_ratio"], C["pitch_half_length"], C, out)
+    hold_ball(ME, pos, vel, head[0], 2, math.nan, C["hold_distance"], C["hold_ratio"],
+              C["pitch_half_length"], C, out)
     commands.append(out[0])
     send(env, 0, out)
     np.testing.assert_allclose(env.physics.positions()[0], [-C["hold_distance"], 0.0],
@@ -455,8 +471,9 @@ def test_holdball_turns_the_spot_45_degrees_to_the_side_the_opponent_does_not_fa
   others = [[3.0, 0.0], [-14.0, 19.0], [14.0, 19.0], [19.0, 19.0]]   # keeper 1 plays the opponent
   env = field([0.6, 0.3], [0.0, 0.0], others=others)
   out = np.zeros(4)
-  hold_ball(0.0, 0.0, 0.0, 0.0, 0.0, 0.6, 0.3, 0.0, 0.0, 3.0, 0.0, C["hold_distance"], C["hold_ratio"], C["pitch_half_length"], C, out,
-            opp_heading)
+  pos, vel = beliefs([0.6, 0.3], [0.0, 0.0], others=others)
+  hold_ball(ME, pos, vel, 0.0, 2, opp_heading, C["hold_distance"], C["hold_ratio"],
+            C["pitch_half_length"], C, out)
   assert out[0] == KICK
   send(env, 0, out)
   angle = math.pi + side * math.pi / 4

@@ -23,11 +23,11 @@ from keepaway_mj.kernels import kernel
 from keepaway_mj.skills import DECIDE, FIND_BALL, GETOPEN, GOTOBALL, HOLD, PASS
 from keepaway_mj.skills import worldmodel
 from keepaway_mj.skills.getopen import get_open_command
-from keepaway_mj.skills.gotoball import (KEEPERS_FORWARD, go_to_ball, intercept,
-                                         nearest_known_distance)
+from keepaway_mj.server import NONE
+from keepaway_mj.skills.gotoball import KEEPERS_FORWARD, go_to_ball, nearest_known_distance
 from keepaway_mj.skills.holdball import hold_ball
+from keepaway_mj.skills.interception import intercept
 from keepaway_mj.skills.look import align_neck, neck_toward, scan_neck, search_ball
-from keepaway_mj.skills.movement import NONE
 from keepaway_mj.skills.passball import pass_ball
 from keepaway_mj.skills import taker
 from keepaway_mj.skills.taker import nearest
@@ -51,16 +51,14 @@ def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, passing_
     search_ball(heading, speed, c, out)
     align_neck(neck, c, out)
     return FIND_BALL
-  bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
+  bx, by = pos[0, 0], pos[0, 1]
   ball_angle = math.atan2(by - my, bx - mx)
   r2 = c.kickable_radius ** 2
   my_d = (mx - bx) ** 2 + (my - by) ** 2
   if passing_to[i] > 0:
     if my_d <= r2:
-      to = passing_to[i]
       pressed = _opponent_within(pos, mx, my, keepers + 1, c.pass_pressed_range)
-      pass_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[to, 0], pos[to, 1], pressed, c,
-                out)
+      pass_ball(me, pos, vel, heading, passing_to[i], pressed, c, out)
       scan_neck(me, pos, conf, heading, neck, speed, c, out)
       return PASS
     passing_to[i] = -1
@@ -76,7 +74,7 @@ def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, passing_
   if mate_has:
     # A teammate has the ball: get open for a pass from it.  No interception matters.
     return _get_open(me, pos, vel, heading, neck, speed, bx, by, keepers, c, out)
-  my_t, my_x, my_y = intercept(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, c)
+  my_t, my_x, my_y = intercept(me, pos, vel, heading, c)
   lead_t, lead_x, lead_y = math.inf, bx, by
   for j in range(1, keepers + 1):
     if j == me:
@@ -85,8 +83,7 @@ def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, passing_
     body = facing[j]
     if math.isnan(body):
       body = math.atan2(by - pos[j, 1], bx - pos[j, 0])
-    t, x, y = intercept(pos[j, 0], pos[j, 1], vel[j, 0], vel[j, 1], body, bx, by, bvx, bvy, c,
-                        my_t)
+    t, x, y = intercept(j, pos, vel, body, c, my_t)
     if (t < my_t or (t == my_t and j < me)) and t < lead_t:
       lead_t, lead_x, lead_y = t, x, y
   if lead_t < math.inf:
@@ -94,8 +91,7 @@ def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, passing_
     return _get_open(me, pos, vel, heading, neck, speed, lead_x, lead_y, keepers, c, out)
   # GoToBall, toward the framework's own choice of interception point.
   opp_distance = nearest_known_distance(pos, conf, mx, my, keepers + 1, pos.shape[0], c)
-  go_to_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, KEEPERS_FORWARD, opp_distance, chase, c,
-             out)
+  go_to_ball(me, pos, vel, heading, KEEPERS_FORWARD, opp_distance, chase, c, out)
   neck_toward(heading, neck, speed, ball_angle, c, out)
   return GOTOBALL
 
@@ -118,88 +114,75 @@ def _opponent_within(pos, x, y, first, distance):
 
 @kernel
 def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepers,
-               takers_strategy, passing_to, bundle, belief_pos, belief_vel, belief_heading,
-               confidence, kicked, modes, rows, states, teammates, chase,
-               command, power, direction, neck_out):
+               takers_strategy, m, w, c):
   """Every player's beliefs, command and skill for one cycle, each from its own observation.
 
-  The takers play strategy number `takers_strategy` of `taker.TAKERS`.  For each forward at a decision step it also fills its state variables and its
-  teammates from nearest to farthest.  Every command goes into the action arrays
-  (`send_row`); a decision replaces its forward's.  Returns how many forwards must
-  decide.  One kernel for the whole team, since each numba call costs about a microsecond.
+  `m` is the team's record (`_memory_dtype`), `w` the world model's (`worldmodel.WorldModel`).
+  The takers play strategy number `takers_strategy` of `taker.TAKERS`.  For each forward at a
+  decision step it also fills its state variables and its teammates from nearest to
+  farthest.  Every command goes into the action arrays (`send_row`); a decision replaces its
+  forward's.  Returns how many forwards must decide.  One kernel for the whole team, since
+  each numba call costs about a microsecond.
   """
-  c = bundle[0]
+  chase = m.chase
   for i in range(chase.shape[0]):
     chase[i, 2] += 1.0          # cycles since each player's last interception search
-  worldmodel.update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, c, belief_pos,
-                    belief_vel, belief_heading, confidence)
+  worldmodel.update(visible, obs_pos, obs_vel, obs_heading, age, w.kicked, keepers, c, w.position,
+                    w.velocity, w.heading, w.confidence)
   deciding = 0
   for i in range(heading.shape[0]):
     me = i + 1
-    pos, vel = belief_pos[i], belief_vel[i]
+    pos, vel, rows = w.position[i], w.velocity[i], m.rows
     rows[i, :] = 0.0
     if i < keepers:
-      modes[i] = forward_command(me, pos, vel, belief_heading[i], confidence[i], heading[i],
-                                 neck[i], keepers, passing_to, chase[i], c, rows[i])
-      if modes[i] == DECIDE:
-        states[i], teammates[i] = state_variables(pos, me, keepers)
+      m.modes[i] = forward_command(me, pos, vel, w.heading[i], w.confidence[i], heading[i],
+                                   neck[i], keepers, m.passing_to, chase[i], c, rows[i])
+      if m.modes[i] == DECIDE:
+        m.states[i], m.teammates[i] = state_variables(pos, me, keepers)
         deciding += 1
     else:
-      modes[i] = taker.play(takers_strategy, me, pos, vel, belief_heading[i], confidence[i],
-                            heading[i], neck[i], keepers, chase[i], c, rows[i])
-    send_row(i, rows, belief_pos, heading, c, kicked, command, power, direction, neck_out)
+      m.modes[i] = taker.play(takers_strategy, me, pos, vel, w.heading[i], w.confidence[i],
+                              heading[i], neck[i], keepers, chase[i], c, rows[i])
+    send_row(i, heading, m, w, c)
   return deciding
 
 
 @kernel
 def _plan(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepers, takers_strategy,
           memory, world, bundle):
-  """`team_cycle` on the team's and the world model's records."""
-  m, w = memory[0], world[0]
+  """`team_cycle` on the team's and the world model's records (one-element arrays)."""
   return team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepers,
-                    takers_strategy, m.passing_to, bundle, w.position, w.velocity, w.heading,
-                    w.confidence, w.kicked, m.modes,
-                    m.rows, m.states, m.teammates, m.chase, m.command, m.power, m.direction,
-                    m.neck)
+                    takers_strategy, memory[0], world[0], bundle[0])
 
 
 @kernel
 def _carry_out(i, action, heading, neck, keepers, memory, world, bundle):
-  """`possession_command` on the team's and the world model's records."""
-  m, w = memory[0], world[0]
-  return possession_command(i, action, m.teammates, w.position, w.velocity, w.heading,
-                            w.confidence, heading,
-                            neck, keepers, m.passing_to, bundle, m.rows, w.kicked, m.command,
-                            m.power, m.direction, m.neck)
+  """`possession_command` on the team's and the world model's records (one-element arrays)."""
+  return possession_command(i, action, heading, neck, keepers, memory[0], world[0], bundle[0])
 
 
 @kernel
-def possession_command(i, action, teammates, belief_pos, belief_vel, belief_heading, confidence,
-                       heading, neck,
-                       keepers, passing_to, bundle, rows, kicked, command, power, direction,
-                       neck_out):
-  """Carries out forward i's decision, Hold (0) or Pass(k) to teammates[i, k − 1], into its
+def possession_command(i, action, heading, neck, keepers, m, w, c):
+  """Carries out forward i's decision, Hold (0) or Pass(k) to m.teammates[i, k − 1], into its
   command row and the action arrays; returns the skill."""
-  c = bundle[0]
-  me, pos, vel, out = i + 1, belief_pos[i], belief_vel[i], rows[i]
-  bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
+  me, pos, vel, out = i + 1, w.position[i], w.velocity[i], m.rows[i]
+  bx, by = pos[0, 0], pos[0, 1]
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
   speed = math.sqrt(mvx * mvx + mvy * mvy)
   if action == 0:
     # The framework's holdBall shields from the opponent nearest the ball.
     opp = nearest(pos, bx, by, keepers + 1, pos.shape[0], -1)
-    hold_ball(mx, my, mvx, mvy, heading[i], bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1],
-              c.hold_distance, c.hold_ratio, c.pitch_half_length, c, out, belief_heading[i, opp])
+    hold_ball(me, pos, vel, heading[i], opp, w.heading[i, opp], c.hold_distance, c.hold_ratio,
+              c.pitch_half_length, c, out)
     skill = HOLD
   else:
-    to = teammates[i, action - 1]
-    passing_to[i] = to
+    to = m.teammates[i, action - 1]
+    m.passing_to[i] = to
     pressed = _opponent_within(pos, mx, my, keepers + 1, c.pass_pressed_range)
-    pass_ball(mx, my, mvx, mvy, heading[i], bx, by, bvx, bvy, pos[to, 0], pos[to, 1], pressed,
-              c, out)
+    pass_ball(me, pos, vel, heading[i], to, pressed, c, out)
     skill = PASS
-  scan_neck(me, pos, confidence[i], heading[i], neck[i], speed, c, out)
-  send_row(i, rows, belief_pos, heading, c, kicked, command, power, direction, neck_out)
+  scan_neck(me, pos, w.confidence[i], heading[i], neck[i], speed, c, out)
+  send_row(i, heading, m, w, c)
   return skill
 
 
@@ -214,15 +197,16 @@ def as_sent(value, scale):
 
 
 @kernel
-def send_row(i, rows, belief_pos, heading, c, kicked, command, power, direction, neck):
+def send_row(i, heading, m, w, c):
   """Copies player i's command row into the action arrays, as the framework sends it
   (`as_sent`), and remembers its own kick as it believes it: unrounded, as the framework's
   world model predicts from the command before it is written out."""
-  worldmodel.own_kick(i + 1, belief_pos[i], heading[i], rows[i], c, kicked[i])
-  command[i] = int(rows[i, 0])
-  power[i] = as_sent(rows[i, 1], 100.0)
-  direction[i] = as_sent(rows[i, 2], 180.0)
-  neck[i] = as_sent(rows[i, 3], 180.0)
+  row = m.rows[i]
+  worldmodel.own_kick(i + 1, w.position[i], heading[i], row, c, w.kicked[i])
+  m.command[i] = int(row[0])
+  m.power[i] = as_sent(row[1], 100.0)
+  m.direction[i] = as_sent(row[2], 180.0)
+  m.neck[i] = as_sent(row[3], 180.0)
 
 
 @functools.cache

@@ -11,8 +11,8 @@ show it the takers behind its back.
 import math
 
 from keepaway_mj.kernels import kernel
-from keepaway_mj.server import wrap_angle
-from keepaway_mj.skills.movement import TURN, turn_effect
+from keepaway_mj.server import TURN, wrap_angle
+from keepaway_mj.skills.motion import turn_effect, turn_moment
 
 
 @kernel
@@ -56,4 +56,4 @@ def align_neck(neck, c, out):
 def search_ball(heading, speed, c, out):
   """Turns the body a quarter circle with the neck aligned: a 90° cone sweeps the field in four."""
   out[0], out[1] = TURN, 0.0
-  out[2] = max(-1.0, min(1.0, 0.5 * math.pi * (1.0 + c.turn_inertia * speed) / c.turn_full))
+  out[2] = turn_moment(0.5 * math.pi, speed, c)

@@ -7,23 +7,16 @@ functions fill the first three, `look.neck_toward` the fourth.
 import math
 
 from keepaway_mj.kernels import kernel
-from keepaway_mj.server import wrap_angle
-
-NONE, DASH, TURN, KICK = 0.0, 1.0, 2.0, 3.0
-
-
-@kernel
-def turn_effect(direction, speed, c):
-  """Radians a turn command `direction` (×180°) turns a player with stored speed `speed`."""
-  return direction * c.turn_full / (1.0 + c.turn_inertia * speed)
+from keepaway_mj.server import DASH, TURN, wrap_angle
+from keepaway_mj.skills.motion import (first_speed, rotate, settled, travelled_by_terms,
+                                       turn_effect, turn_moment)
 
 
 @kernel
 def turn_toward(heading, angle, speed, c, out):
   """Turns the body toward `angle`, as far as one cycle allows at this speed."""
-  moment = wrap_angle(angle - heading) * (1.0 + c.turn_inertia * speed)
   out[0], out[1] = TURN, 0.0
-  out[2] = max(-1.0, min(1.0, moment / c.turn_full))
+  out[2] = turn_moment(wrap_angle(angle - heading), speed, c)
 
 
 @kernel
@@ -75,7 +68,7 @@ def move_to(x, y, vx, vy, heading, tx, ty, intercepting, c, out):
         return
     turn_toward(heading, math.atan2(dy, dx), speed, c, out)
     return
-  final = 1.0 / (1.0 - c.player_decay)
+  final = settled(1.0, c.player_decay)
   aim = math.atan2(ty - (y + vy * final), tx - (x + vx * final))
   delta = wrap_angle(aim - heading)
   if abs(delta) < c.move_angle:
@@ -84,27 +77,65 @@ def move_to(x, y, vx, vy, heading, tx, ty, intercepting, c, out):
   turns, h, v = 0, heading, speed
   while abs(delta) > c.move_angle and turns < 5:
     turns += 1
-    h = wrap_angle(h + turn_effect(max(-1.0, min(1.0, delta * (1.0 + c.turn_inertia * v)
-                                                  / c.turn_full)), v, c))
+    h = wrap_angle(h + turn_effect(turn_moment(delta, v, c), v, c))
     v *= c.player_decay
     delta = wrap_angle(aim - h)
   if turns >= 3:
     dash_along(heading, vx, vy, 0.0, c, out)
     return
-  two = 1.0 + c.player_decay
+  two = travelled_by_terms(2, c.player_decay)
   turn_toward(heading, math.atan2(ty - (y + vy * two), tx - (x + vx * two)), speed, c, out)
 
 
 @kernel
-def advance(x, y, vx, vy, heading, out, c):
-  """The player's own state after carrying out `out`, without noise: (x, y, vx, vy, heading)."""
-  if out[0] == TURN:
-    heading = wrap_angle(heading + turn_effect(out[2], math.sqrt(vx * vx + vy * vy), c))
-  elif out[0] == DASH:
-    a = out[1] * c.dash_accel_full
-    vx, vy = vx + a * math.cos(heading), vy + a * math.sin(heading)
-    speed = math.sqrt(vx * vx + vy * vy)
-    if speed > c.player_speed_max:
-      vx, vy = vx * c.player_speed_max / speed, vy * c.player_speed_max / speed
-  x, y = x + vx, y + vy
-  return x, y, vx * c.player_decay, vy * c.player_decay, heading
+def _move_choice(x, y, vx, vy, ux, uy, tx, ty, n, c):
+  """predictCommandToMoveToPos(P, n, 2.5)'s command for a player at (x, y) moving (vx, vy)
+  with its body along the unit vector (ux, uy): (TURN, moment) or (DASH, power), both in
+  the action's units.  See `move_command`; vectors, not angles, as the interception search
+  calls it thousands of times a cycle."""
+  decay = c.player_decay
+  travelled = travelled_by_terms(min(n, c.intercept_coast_cycles), decay)
+  qx, qy = x + vx * travelled, y + vy * travelled
+  limit = body_line_tolerance(math.sqrt((tx - x) ** 2 + (ty - y) ** 2), c)
+  dx, dy = tx - qx, ty - qy
+  gap = math.sqrt(dx * dx + dy * dy)
+  speed = math.sqrt(vx * vx + vy * vy)
+  behind_far = gap > c.intercept_backward_range
+  cross, dot = ux * dy - uy * dx, ux * dx + uy * dy      # gap·sin, gap·cos of the aim off the body
+  if abs(cross) > limit or (behind_far and dot < 0.0):
+    moment = turn_moment(math.atan2(cross, dot), speed, c)
+    if n < c.intercept_backward_cycles and gap < c.intercept_backward_range:
+      # A second turn needed too?  Then turning the back to P may do in one.
+      u2x, u2y = rotate(ux, uy, turn_effect(moment, speed, c))
+      cross2 = u2x * dy - u2y * dx
+      if abs(cross2) > limit:
+        back = turn_moment(math.atan2(-cross, -dot), speed, c)    # the aim turned 180°
+        u3x, u3y = rotate(ux, uy, turn_effect(back, speed, c))
+        if abs(u3x * dy - u3y * dx) < c.intercept_line_factor * c.kickable_radius:
+          return TURN, back
+    return TURN, moment
+  along = ux * (tx - x) + uy * (ty - y)
+  first = min(first_speed(along, max(n, 1), decay), c.player_speed_max) - (ux * vx + uy * vy)
+  return DASH, max(-1.0, min(1.0, first / c.dash_accel_full))
+
+
+@kernel
+def move_command(x, y, vx, vy, heading, tx, ty, n, c, out):
+  """predictCommandToMoveToPos(P, n, 2.5): fills `out` with the turn or the paced dash that
+  takes the player to (tx, ty) in `n` cycles.
+
+  It turns while P lies farther off the body line (drawn through where the player coasts
+  to in min(n, intercept_coast_cycles) cycles) than `body_line_tolerance`, or lies behind
+  and farther than intercept_backward_range; with two or more such turns, a close point
+  (n < intercept_backward_cycles, within intercept_backward_range) may instead be
+  approached backward after one turn.  Else it dashes (getPowerForDash(P − pos, n): the
+  speed that, decaying, covers the along-body distance in n cycles, less the speed it has).
+  The framework's move_angle test in that loop never acts (see `framework-skills`: C
+  precedence).
+  """
+  kind, value = _move_choice(x, y, vx, vy, math.cos(heading), math.sin(heading), tx, ty, n, c)
+  out[0] = kind
+  if kind == TURN:
+    out[1], out[2] = 0.0, value
+  else:
+    out[1], out[2] = value, 0.0

@@ -1,37 +1,43 @@
-"""PassBall(k): kickTo(teammate, 1.2), a kick that arrives at about 1.2 m/cycle.
+"""PassBall(k): kickTo(teammate, pass_arrival_speed), a kick that arrives at about that speed.
 
 A ball with stored speed v0 covers (v0 − v_a)/(1 − decay) m before it slows to v_a,
-so a pass over D metres starts at v0 = v_a + D·(1 − decay).  After the framework's
-`kickTo`: if that exceeds the ball's top speed, kick at full power when the ball
-still leaves faster than 0.85 × 2.7 m/cycle, else stop it where a kick is strong
-(f > 0.85) and otherwise bring it in front of the body; if one kick would need more
-than 105% of the power available where the ball lies (130% with an opponent within
-2 m), first kick the ball to the spot 0.497 m in front of the body.  Later kicks
-continue the pass while the ball stays kickable; they are not new decisions.
+so a pass over D metres starts at v0 = v_a + D·(1 − decay) (`motion.start_speed`).  After
+the framework's `kickTo`: if that exceeds the ball's top speed, kick at full power when the
+ball still leaves faster than pass_full_power_fraction × its top speed, else stop it where
+a kick is strong (f above that fraction) and otherwise bring it in front of the body; if one
+kick would need more than pass_power_margin of the power available where the ball lies
+(pass_power_margin_pressed with an opponent within pass_pressed_range), first kick the ball
+to the spot front_distance in front of the body.  Later kicks continue the pass while the
+ball stays kickable; they are not new decisions.
 """
 
 import math
 
 from keepaway_mj.kernels import kernel
 from keepaway_mj.skills.kicking import freeze_ball, kick_close_to_body, kick_gain, kick_to_velocity
+from keepaway_mj.skills.motion import start_speed
+
+# A pass to where the ball already is asks for no speed rather than dividing by zero.
+SHORTEST = 1e-9
 
 
 @kernel
 def pass_speed(distance, c):
   """Starting speed (m/cycle) for a pass over `distance` m to arrive at pass_arrival_speed."""
-  return c.pass_arrival_speed + distance * (1.0 - c.ball_decay)
+  return start_speed(distance, c.pass_arrival_speed, c.ball_decay)
 
 
 @kernel
-def pass_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, to_x, to_y,
-              pressed, c, out):
-  """Fills `out` with this cycle's kick of a pass to (to_x, to_y); returns True if it sends the
-  ball on its way (False: a preparing kick).  `pressed`: an opponent is within 2 m."""
-  dx, dy = to_x - ball_x, to_y - ball_y
-  distance = max(math.sqrt(dx * dx + dy * dy), 1e-9)
+def pass_ball(me, pos, vel, heading, to, pressed, c, out):
+  """Fills `out` with object `me`'s kick this cycle of a pass to object `to`; returns True if it
+  sends the ball on its way (False: a preparing kick).  `pressed`: an opponent is within
+  pass_pressed_range."""
+  ball_vx, ball_vy = vel[0, 0], vel[0, 1]
+  dx, dy = pos[to, 0] - pos[0, 0], pos[to, 1] - pos[0, 1]
+  distance = max(math.sqrt(dx * dx + dy * dy), SHORTEST)
   ux, uy = dx / distance, dy / distance
   speed = pass_speed(distance, c)
-  gain = kick_gain(me_x, me_y, heading, ball_x, ball_y, c)
+  gain = kick_gain(me, pos, heading, c)
   if speed > c.ball_speed_max:
     # The fastest ball one kick can send this way: full power along the needed change.
     along = ball_vx * ux + ball_vy * uy
@@ -40,24 +46,22 @@ def pass_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_v
     fastest = along + math.sqrt(reach) if reach > 0.0 else 0.0
     if fastest < c.pass_full_power_fraction * c.ball_speed_max:
       if gain > c.pass_full_power_fraction * c.ball_speed_max:
-        freeze_ball(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)
+        freeze_ball(me, pos, vel, heading, c, out)
       else:
-        _to_front(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)
+        _to_front(me, pos, vel, heading, c, out)
       return False
     speed = c.ball_speed_max
-  need = kick_to_velocity(me_x, me_y, heading, ball_x, ball_y, ball_vx, ball_vy, ux * speed,
-                          uy * speed, c, out)
+  need = kick_to_velocity(me, pos, vel, heading, ux * speed, uy * speed, c, out)
   margin = c.pass_power_margin_pressed if pressed else c.pass_power_margin
   if need > margin:
-    _to_front(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c, out)
+    _to_front(me, pos, vel, heading, c, out)
     return False
   return True
 
 
 @kernel
-def _to_front(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, c, out):
+def _to_front(me, pos, vel, heading, c, out):
   """Too weak from here: kickBallCloseToBody(0), the ball to the spot just ahead of the body."""
-  x = me_x + me_vx + c.front_distance * math.cos(heading)
-  y = me_y + me_vy + c.front_distance * math.sin(heading)
-  kick_close_to_body(me_x, me_y, me_vx, me_vy, heading, ball_x, ball_y, ball_vx, ball_vy, x, y, c,
-                     out)
+  x = pos[me, 0] + vel[me, 0] + c.front_distance * math.cos(heading)
+  y = pos[me, 1] + vel[me, 1] + c.front_distance * math.sin(heading)
+  kick_close_to_body(me, pos, vel, heading, x, y, c, out)

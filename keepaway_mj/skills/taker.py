@@ -58,12 +58,11 @@ def rank_to_ball(pos, me, first, last):
 def _hold_or_go(me, pos, vel, facing, conf, heading, keepers, chase, c, out):
   """Holds a kickable ball away from the keeper nearest it (holdBall(0.3)), or goes to the
   ball; the skill."""
-  mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
-  bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
-  if (bx - mx) ** 2 + (by - my) ** 2 <= c.kickable_radius ** 2:
+  bx, by = pos[0, 0], pos[0, 1]
+  if (bx - pos[me, 0]) ** 2 + (by - pos[me, 1]) ** 2 <= c.kickable_radius ** 2:
     opp = nearest(pos, bx, by, 1, keepers + 1, -1)
-    hold_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1],
-              c.taker_hold_distance, c.taker_hold_ratio, -c.pitch_half_length, c, out, facing[opp])
+    hold_ball(me, pos, vel, heading, opp, facing[opp], c.taker_hold_distance, c.taker_hold_ratio,
+              -c.pitch_half_length, c, out)
     return HOLD
   _go(me, pos, vel, conf, heading, keepers, chase, c, out)
   return GOTOBALL
@@ -72,10 +71,8 @@ def _hold_or_go(me, pos, vel, facing, conf, heading, keepers, chase, c, out):
 @kernel
 def _go(me, pos, vel, conf, heading, keepers, chase, c, out):
   """GoToBall for taker object `me`, whose opponents are the keepers (objects 1..keepers)."""
-  mx, my = pos[me, 0], pos[me, 1]
-  go_to_ball(mx, my, vel[me, 0], vel[me, 1], heading, pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1],
-             TAKERS_FORWARD, nearest_known_distance(pos, conf, mx, my, 1, keepers + 1, c), chase, c,
-             out)
+  opp_distance = nearest_known_distance(pos, conf, pos[me, 0], pos[me, 1], 1, keepers + 1, c)
+  go_to_ball(me, pos, vel, heading, TAKERS_FORWARD, opp_distance, chase, c, out)
 
 
 @TAKERS.add("paper-2001", label="every taker goes to the ball (2001 paper)")

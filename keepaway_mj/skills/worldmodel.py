@@ -18,8 +18,9 @@ import numpy as np
 
 from keepaway_mj import server
 from keepaway_mj.kernels import kernel
+from keepaway_mj.server import KICK
 from keepaway_mj.skills.kicking import kick_gain
-from keepaway_mj.skills.movement import KICK
+from keepaway_mj.skills.motion import drift
 
 
 @kernel
@@ -45,9 +46,8 @@ def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, c, pos,
         for k in range(2):
           pos[i, j, k], vel[i, j, k] = 0.0, 0.0
       else:
-        for k in range(2):
-          pos[i, j, k] += vel[i, j, k]
-          vel[i, j, k] *= c.player_decay
+        pos[i, j, 0], pos[i, j, 1], vel[i, j, 0], vel[i, j, 1] = drift(
+            pos[i, j, 0], pos[i, j, 1], vel[i, j, 0], vel[i, j, 1], c.player_decay)
     for j in range(objects):
       conf[i, j] = max(0.0, 1.0 - age[i, j] / c.confidence_cycles)
     # The ball last: its collision test needs the agent's own position of this cycle.
@@ -99,9 +99,7 @@ def _ball(seen, seen_pos, seen_vel, kicked, me, c, pos, vel):
     vel[0, 0], vel[0, 1] = seen_vel[0], seen_vel[1]
     return
   vx, vy = server.clip_norm(vel[0, 0] + kicked[0], vel[0, 1] + kicked[1], c.ball_speed_max)
-  pos[0, 0] += vx
-  pos[0, 1] += vy
-  vel[0, 0], vel[0, 1] = vx * c.ball_decay, vy * c.ball_decay
+  pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1] = drift(pos[0, 0], pos[0, 1], vx, vy, c.ball_decay)
   _own_collision(pos, vel, me, c)
 
 
@@ -134,7 +132,7 @@ def own_kick(me, pos, heading, row, c, kicked_out):
   dx, dy = pos[0, 0] - pos[me, 0], pos[0, 1] - pos[me, 1]
   if dx * dx + dy * dy > c.kickable_radius ** 2:
     return
-  a = row[1] * kick_gain(pos[me, 0], pos[me, 1], heading, pos[0, 0], pos[0, 1], c)
+  a = row[1] * kick_gain(me, pos, heading, c)
   angle = heading + row[2] * math.pi
   kicked_out[0], kicked_out[1] = a * math.cos(angle), a * math.sin(angle)
 

@@ -21,10 +21,7 @@ import numpy as np
 
 from keepaway_mj import server
 from keepaway_mj.kernels import kernel
-from keepaway_mj.server import clip_norm, wrap_angle
-
-NONE, DASH, TURN, KICK = 0, 1, 2, 3
-COMMANDS = ("none", "dash", "turn", "kick")
+from keepaway_mj.server import DASH, KICK, TURN, clip_norm, turn_angle, wrap_angle
 
 
 @kernel
@@ -72,7 +69,7 @@ def apply_commands(command, power, direction, neck_moment, qpos, qvel, xy_qpos, 
     if command[i] == TURN:
       u = 2.0 * noise[2 * (players + 1) + i] - 1.0 if noisy else 0.0
       moment = (1.0 + c.player_rand * u) * direction[i] * c.turn_full
-      h = wrap_angle(h + moment / (1.0 + c.turn_inertia * math.sqrt(vx * vx + vy * vy)))
+      h = wrap_angle(h + turn_angle(moment, math.sqrt(vx * vx + vy * vy), c.turn_inertia))
       qpos[heading_qpos[i]] = h
     elif command[i] == DASH:
       a = power[i] * c.dash_accel_full

@@ -20,8 +20,8 @@ from dm_env import specs
 from keepaway_mj import field, params
 from keepaway_mj.kernels import kernel
 from keepaway_mj.registry import Registry
+from keepaway_mj.server import COMMANDS
 from keepaway_mj.tasks import coach
-from keepaway_mj.tasks.actuation import COMMANDS
 from keepaway_mj.tasks.coach import CornerStart, Referee
 from keepaway_mj.tasks.physics import Physics
 from keepaway_mj.tasks.vision import VISIONS, observation_spec

@@ -7,6 +7,7 @@ so each of the n active tiles of the updated action moves by α·δ/n and the ac
 value moves by exactly α·δ (less any hash collisions within the state's tiles).
 """
 
+import functools
 import inspect
 import json
 
@@ -37,6 +38,16 @@ def greedy(q):
   return best, ties
 
 
+@functools.cache
+def _decisions_dtype(keepers: int, n_tiles: int) -> np.dtype:
+  """Each forward's last decision, as one record a kernel takes in one argument; one dtype
+  object per size, as numba knows a record dtype by identity (see `constants._dtype`).
+  `pending` is a flag held as uint8: numba's records hold no bool arrays."""
+  return np.dtype([("pending", np.uint8, (keepers,)), ("last_action", np.int64, (keepers,)),
+                   ("last_cycle", np.int64, (keepers,)),
+                   ("last_tiles", np.int64, (keepers, n_tiles))])
+
+
 def defaults(learner_class) -> dict:
   """The learner's default for each of `OPTIONS` it takes, read from its constructor."""
   parameters = inspect.signature(learner_class).parameters
@@ -63,10 +74,11 @@ class TileLearner(DecisionPolicy):
     self.random = np.random.default_rng(seed)
     self.step_size = self.alpha / coder.n_tiles
     self.action_counts = np.zeros(keepers, np.int64)               # decisions per action
-    self.pending = np.zeros(keepers, bool)                         # an update is owed
-    self.last_action = np.zeros(keepers, np.int64)
-    self.last_cycle = np.zeros(keepers, np.int64)
-    self.last_tiles = np.zeros((keepers, coder.n_tiles), np.int64)
+    self.decisions = np.zeros(1, _decisions_dtype(keepers, coder.n_tiles))
+    last = self.decisions[0]
+    self.pending = last["pending"]                                 # an update is owed
+    self.last_action, self.last_cycle = last["last_action"], last["last_cycle"]
+    self.last_tiles = last["last_tiles"]
 
   def q(self, forward: int, tiles) -> np.ndarray:
     """Every action's value for `forward` at a state's tiles."""

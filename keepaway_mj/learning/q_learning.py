@@ -43,15 +43,18 @@ def _update_rl(weights, tiles, action, reward, counter, powers, step_size, next_
 
 
 @kernel
-def _owed_updates(weights, tiles, forward, cycle, paper, powers, step_size, pending, counter,
-                  last_action, last_tiles, last_cycle, updated, td_errors, q_out):
+def _owed_updates(weights, tiles, forward, cycle, paper, powers, step_size, decisions, counter,
+                  updated, td_errors, q_out):
   """Every update owed when `forward` decides at `tiles`, UpdateRL(0), or with forward −1
   when the episode ends, UpdateRL(−1); then every other forward's counter stops.
+  `decisions` is the learner's record of each forward's last decision (`TileLearner`).
 
   Marks in `updated` who was updated, with δ in `td_errors`, and returns 0; or, changing
   nothing, returns how many `powers` (γ^0, γ^1, ...) it needs if it has fewer.  Then
   `q_out` holds the deciding forward's action values at `tiles`, after its update.
   """
+  last = decisions[0]
+  pending, last_cycle = last.pending, last.last_cycle
   need = 0
   for f in range(weights.shape[0]):
     n = counter[f] if paper else cycle - last_cycle[f]
@@ -66,8 +69,8 @@ def _owed_updates(weights, tiles, forward, cycle, paper, powers, step_size, pend
     if pending[f] and n > 0:
       # The forward's own next decision, the ball reaching another forward, or the end.
       next_q = np.empty(0) if end else values(weights[f], tiles)
-      td_errors[f] = _update_rl(weights[f], last_tiles[f], last_action[f], -1.0 if end else 0.0,
-                                n, powers, step_size, next_q)
+      td_errors[f] = _update_rl(weights[f], last.last_tiles[f], last.last_action[f],
+                                -1.0 if end else 0.0, n, powers, step_size, next_q)
       updated[f] = True
       pending[f] = False
     if f != forward:
@@ -116,8 +119,8 @@ class QLearner(TileLearner):
     the deciding forward's action values, after them."""
     q = np.empty(self.keepers)
     while need := _owed_updates(self.weights, tiles, forward, cycle, self._paper, self._powers,
-                                self.step_size, self.pending, self.counter, self.last_action,
-                                self.last_tiles, self.last_cycle, self._updated, self._td, q):
+                                self.step_size, self.decisions, self.counter, self._updated,
+                                self._td, q):
       self._powers = self._discounts(max(need, 2 * len(self._powers)))
     if self.trace:
       self.td_errors += [(int(f), float(self._td[f])) for f in np.flatnonzero(self._updated)]

@@ -26,25 +26,31 @@ def _value(w, tiles):
 
 
 @kernel
-def _mc_pass(x, g, order, step, w, variables, widths, starts, counts, tilings, memory, n_tiles):
+def _tiles(x, coder, out):
+  """`tiles_into` with the coder's arguments as one tuple (`TileCoder.kernel_args()`)."""
+  variables, widths, starts, counts, tilings, memory = coder
+  tiles_into(x, variables, widths, starts, counts, tilings, memory, out)
+
+
+@kernel
+def _mc_pass(x, g, order, step, w, coder, n_tiles):
   tiles = np.empty(n_tiles, np.int64)
   for i in order:
-    tiles_into(x[i], variables, widths, starts, counts, tilings, memory, tiles)
+    _tiles(x[i], coder, tiles)
     delta = step * (g[i] - _value(w, tiles))
     for k in range(n_tiles):
       w[tiles[k]] += delta
 
 
 @kernel
-def _td_pass(x, g, cycles, episodes, gamma, step, w, variables, widths, starts, counts, tilings,
-             memory, n_tiles):
+def _td_pass(x, g, cycles, episodes, gamma, step, w, coder, n_tiles):
   here = np.empty(n_tiles, np.int64)
   nxt = np.empty(n_tiles, np.int64)
   n = x.shape[0]
   for i in range(n):
-    tiles_into(x[i], variables, widths, starts, counts, tilings, memory, here)
+    _tiles(x[i], coder, here)
     if i + 1 < n and episodes[i + 1] == episodes[i]:
-      tiles_into(x[i + 1], variables, widths, starts, counts, tilings, memory, nxt)
+      _tiles(x[i + 1], coder, nxt)
       target = gamma ** (cycles[i + 1] - cycles[i]) * _value(w, nxt)
     else:
       target = g[i]
@@ -54,10 +60,10 @@ def _td_pass(x, g, cycles, episodes, gamma, step, w, variables, widths, starts, 
 
 
 @kernel
-def _predict(x, w, variables, widths, starts, counts, tilings, memory, n_tiles, out):
+def _predict(x, w, coder, n_tiles, out):
   tiles = np.empty(n_tiles, np.int64)
   for i in range(x.shape[0]):
-    tiles_into(x[i], variables, widths, starts, counts, tilings, memory, tiles)
+    _tiles(x[i], coder, tiles)
     out[i] = _value(w, tiles)
 
 
@@ -71,7 +77,7 @@ class ValueFunction:
   def predict(self, x) -> np.ndarray:
     x = np.ascontiguousarray(x, float)
     out = np.empty(len(x))
-    _predict(x, self.weights, *self.coder.kernel_args(), self.coder.n_tiles, out)
+    _predict(x, self.weights, self.coder.kernel_args(), self.coder.n_tiles, out)
     return out
 
   def fit_mc(self, x, returns, alpha: float, passes: int, seed: int = 0) -> "ValueFunction":
@@ -80,7 +86,7 @@ class ValueFunction:
     rng = np.random.default_rng(seed)
     for p in range(passes):
       _mc_pass(x, np.asarray(returns, float), rng.permutation(len(x)),
-               alpha / self.coder.n_tiles / (1 + p), self.weights, *self.coder.kernel_args(),
+               alpha / self.coder.n_tiles / (1 + p), self.weights, self.coder.kernel_args(),
                self.coder.n_tiles)
     return self
 
@@ -91,5 +97,5 @@ class ValueFunction:
     for p in range(passes):
       _td_pass(x, np.asarray(returns, float), np.asarray(cycles, np.int64),
                np.asarray(episodes, np.int64), gamma, alpha / self.coder.n_tiles / (1 + p),
-               self.weights, *self.coder.kernel_args(), self.coder.n_tiles)
+               self.weights, self.coder.kernel_args(), self.coder.n_tiles)
     return self

@@ -65,8 +65,10 @@ def quantise_distance(d, log_step=VISION.dist_log_step, step=VISION.dist_step):
 
 @kernel
 def _see_kernel(cycle, sees, pos, vel, heading, neck, position, velocity, facing, last_seen,
-                visible, half_cone, visible_distance, dir_step, log_step, step):
-  """Updates each seeing agent's perceptions of every other object in place."""
+                visible, see):
+  """Updates each seeing agent's perceptions of every other object in place; `see` holds the
+  see's settings (`_see_settings`)."""
+  half_cone, visible_distance, dir_step, log_step, step = see[0], see[1], see[2], see[3], see[4]
   agents, objects = heading.shape[0], pos.shape[0]
   for i in range(agents):
     if not sees[i]:
@@ -127,6 +129,13 @@ class _Vision:
     return observation
 
 
+def _see_settings(half_cone: float) -> np.ndarray:
+  """`_see_kernel`'s settings in one array: half the cone, the always-sensed distance, the
+  direction step, and the distance's log step and step."""
+  return np.array([half_cone, VISION.visible_distance, DIR_STEP, VISION.dist_log_step,
+                   VISION.dist_step])
+
+
 @kernel
 def _everyone_sees(pos, vel, heading, position, velocity, facing, visible, age):
   """Fills every agent's view with the true positions, velocities and body directions, all
@@ -177,6 +186,7 @@ class LimitedVision(_Vision):
     self._velocity = np.zeros((n, n + 1, 2))
     self._facing = np.zeros((n, n + 1))
     self._last_seen = np.full((n, n + 1), -np.inf)
+    self._settings = _see_settings(self.half_cone)
     # Every agent gets its first see as the episode starts.
     return self._see(0, np.ones(n, bool), pos, vel, heading, neck)
 
@@ -187,8 +197,7 @@ class LimitedVision(_Vision):
     n = self.agents
     visible = np.zeros((n, n + 1), np.bool_)
     _see_kernel(cycle, sees, pos, vel, heading, neck, self._position, self._velocity,
-                self._facing, self._last_seen, visible, self.half_cone, VISION.visible_distance,
-                DIR_STEP, VISION.dist_log_step, VISION.dist_step)
+                self._facing, self._last_seen, visible, self._settings)
     own = self._own
     self._position[own] = pos[1:]
     self._velocity[own] = vel[1:]

@@ -11,8 +11,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 from keepaway_mj import tasks  # noqa: E402
-
-NONE, DASH, TURN, KICK = 0, 1, 2, 3
+from keepaway_mj.server import DASH, KICK, NONE, TURN  # noqa: E402, F401  (the tests' command codes)
 
 
 def place(env, positions=None, velocities=None, headings=None, necks=None):

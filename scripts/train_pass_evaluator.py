@@ -4,7 +4,8 @@
 
 Plays the Random policy (3v2, 20 m, full vision, noise on), labels every pass by
 whether a teammate got the ball next, fits a logistic regression on 80% of the passes
-and reports its accuracy on the other 20%.
+and reports its accuracy on the other 20%.  The file records the server physics the
+passes played by (`pass_evaluation.physics()`); a test fails once `params` differ from it.
 """
 
 import argparse
@@ -13,6 +14,7 @@ import numpy as np
 from tqdm import tqdm
 
 import keepaway_mj  # noqa: F401  (headless MUJOCO_GL)
+from keepaway_mj.decisions import pass_evaluation
 from keepaway_mj.decisions.pass_evaluation import DEFAULT_PATH, PassEvaluator
 from keepaway_mj.experiments import passes
 
@@ -35,7 +37,8 @@ def main():
                 "train_accuracy": accuracy(train), "test_accuracy": accuracy(test),
                 "test_majority_accuracy": base,
                 "generated_by": f"python scripts/train_pass_evaluator.py --episodes {args.episodes} "
-                                f"--seed {args.seed}"}
+                                f"--seed {args.seed}",
+                "physics": pass_evaluation.physics()}
   model.save(args.out)
   print(f"{len(y)} passes, {y.mean():.1%} succeeded; held-out accuracy "
         f"{model.meta['test_accuracy']:.1%} (always guessing the majority: {base:.1%})")

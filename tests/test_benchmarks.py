@@ -1,5 +1,6 @@
 """The benchmark experiment: ordering, output schema, histograms, .kwy logs and the CLI."""
 
+import dataclasses
 import json
 import subprocess
 import sys
@@ -7,6 +8,8 @@ import sys
 import numpy as np
 import pytest
 
+from keepaway_mj import params
+from keepaway_mj.decisions import pass_evaluation
 from keepaway_mj.decisions.pass_evaluation import PassEvaluator
 from keepaway_mj.decisions.policies import POLICIES
 from keepaway_mj.experiments import benchmarks
@@ -84,6 +87,20 @@ def test_same_seed_same_results(tmp_path):
 def test_shipped_pass_evaluator_loads_and_beats_guessing():
   e = PassEvaluator.load()
   assert e.meta["test_accuracy"] > e.meta["test_majority_accuracy"]
+
+
+def test_shipped_pass_evaluator_was_trained_on_the_physics_in_params():
+  changes = pass_evaluation.physics_changes(PassEvaluator.load().meta.get("physics"))
+  assert not changes, ("the shipped pass evaluator was trained on other physics; retrain it with "
+                       "python scripts/train_pass_evaluator.py:\n" + "\n".join(changes))
+
+
+def test_a_change_to_the_physics_is_named(monkeypatch):
+  recorded = pass_evaluation.physics()
+  monkeypatch.setattr(params, "BALL", dataclasses.replace(params.BALL, decay=0.95))
+  assert pass_evaluation.physics_changes(recorded) == [
+      f"ball.decay: trained on {recorded['ball']['decay']!r}, now 0.95"]
+  assert pass_evaluation.physics_changes(None) and pass_evaluation.physics_changes({})
 
 
 def test_a_corrupt_pass_evaluator_is_a_clear_error(tmp_path):

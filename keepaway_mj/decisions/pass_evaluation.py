@@ -3,19 +3,40 @@
 CMUnited-99 trained a C4.5 decision tree offline on simulated passes; we train a
 logistic regression offline on passes simulated in this project (see
 `scripts/train_pass_evaluator.py`), on features read from the passer's state
-variables.  The trained function ships as a small JSON file beside this module.
+variables.  The trained function ships as a small JSON file beside this module, with the
+server physics it was trained on (`physics()`); after a change to that physics a test asks
+for the retraining.
 """
 
+import dataclasses
 import json
 import math
 import pathlib
 
 import numpy as np
 
-from keepaway_mj import atomic
+from keepaway_mj import atomic, params
 
 DEFAULT_PATH = pathlib.Path(__file__).resolve().parent / "pass_evaluator.json"
 FEATURES = ("dist(K1,Kf)", "dist(Kf,C)", "min_dist(Kf,T)", "min_ang(Kf,K1,T)", "dist(K1,T1)")
+
+
+def physics() -> dict:
+  """The server physics in `params` that the simulated passes played by, as JSON holds it."""
+  parts = {"timing": params.TIMING, "ball": params.BALL, "player": params.PLAYER,
+           "kick": params.KICK, "dash": params.DASH, "turn": params.TURN,
+           "collision": params.COLLISION}
+  return json.loads(json.dumps({name: dataclasses.asdict(part) for name, part in parts.items()}))
+
+
+def physics_changes(recorded) -> list[str]:
+  """What differs between the `recorded` physics and `params` now, one line each."""
+  now = physics()
+  if not isinstance(recorded, dict):
+    return [f"no physics recorded (expected {sorted(now)})"]
+  return [f"{part}.{name}: trained on {recorded.get(part, {}).get(name)!r}, now {value!r}"
+          for part, values in now.items() for name, value in values.items()
+          if recorded.get(part, {}).get(name) != value]
 
 
 def feature_indices(f: int, layout) -> list[int]:

@@ -70,13 +70,14 @@ def test_a_full_dash_tends_to_1_m_per_cycle_and_the_stored_speed_to_0_4(big_env)
 def test_stored_velocities_above_the_cap_are_not_clipped_without_an_acceleration(big_env):
   env = big_env
   velocities = np.zeros((6, 2))
-  velocities[0] = [0.0, 3.5]             # above the ball's 2.7 m/cycle
-  velocities[5] = [1.5, 0.0]             # above the player's 1.0 m/cycle
+  velocities[0] = [0.0, 3.5]             # above the ball's top speed
+  velocities[5] = [1.5, 0.0]             # above the player's
+  assert 3.5 > params.BALL.speed_max and 1.5 > params.PLAYER.speed_max
   place(env, velocities=velocities)
   env.step(idle(env))
   v = env.physics.velocities()
-  assert speed(v[0]) == pytest.approx(3.5 * 0.94, rel=1e-9)
-  assert speed(v[5]) == pytest.approx(1.5 * 0.4, rel=1e-9)
+  assert speed(v[0]) == pytest.approx(3.5 * params.BALL.decay, rel=1e-9)
+  assert speed(v[5]) == pytest.approx(1.5 * params.PLAYER.decay, rel=1e-9)
   # With an acceleration the speed is clipped: a dash from 1.5 m/cycle ends at 1.0 · 0.4.
   place(env, velocities=velocities)
   env.step(command(env, 4, DASH, 1.0))
@@ -128,8 +129,10 @@ def test_kick_caps_the_ball_at_2_7_m_per_cycle(big_env):
   assert speed(env.physics.velocities()[0]) == pytest.approx(2.7 * params.BALL.decay, rel=1e-9)
 
 
-def test_a_full_kick_from_rest_rolls_45_m():
-  # The server rolls 2.7·(1 − 0.94^n)/(1 − 0.94) after n cycles, 45 m in the limit.
+def test_a_full_kick_from_rest_rolls_the_whole_decay_series():
+  # The server rolls a·(1 − d^n)/(1 − d) after n cycles (a = 2.7 m/cycle, d = 0.94), 45 m in
+  # the limit.
+  a, d = params.KICK_ACCEL_FULL, params.BALL.decay
   env = tasks.load(noise=False, seed=0, region=200.0)
   env.reset()
   positions = np.vstack([[-90.0, 0.0], [-90.385, 0.0], [[80.0, 80.0 - 3 * i] for i in range(4)]])
@@ -138,8 +141,8 @@ def test_a_full_kick_from_rest_rolls_45_m():
   for _ in range(399):
     env.step(idle(env))
   rolled = env.physics.positions()[0, 0] + 90.0
-  assert rolled == pytest.approx(2.7 * (1 - 0.94 ** 400) / 0.06, abs=1e-9)
-  assert rolled == pytest.approx(45.0, abs=1e-6)
+  assert rolled == pytest.approx(a * (1 - d ** 400) / (1 - d), abs=1e-9)
+  assert rolled == pytest.approx(a / (1 - d), abs=1e-6)
 
 
 @pytest.mark.parametrize("speed_m,turn,expected_deg", [(0.0, 0.5, 90.0), (0.0, -1.0, -180.0),
@@ -183,9 +186,10 @@ def check_uniform(samples, bound):
     assert abs(np.corrcoef(samples.T)[0, 1]) < 0.06         # components are independent
 
 
-@pytest.mark.parametrize("obj,rand,decay,start", [(0, 0.05, 0.94, [2.0, 0.0]),
-                                                  (2, 0.1, 0.4, [0.3, -0.4])])
-def test_movement_noise_is_uniform_within_r_times_speed(obj, rand, decay, start):
+@pytest.mark.parametrize("obj,body,start", [(0, params.BALL, [2.0, 0.0]),
+                                            (2, params.PLAYER, [0.3, -0.4])])
+def test_movement_noise_is_uniform_within_r_times_speed(obj, body, start):
+  rand, decay = body.rand, body.decay
   env = noisy_env(3)
   positions = np.vstack([[0.0, 0.0], far_apart(5)])
   start = np.array(start)
@@ -242,9 +246,12 @@ def test_noise_false_turns_all_noise_off():
   action["command"][:] = TURN
   action["direction"][:] = 0.5
   env.step(action)
-  np.testing.assert_allclose(env.physics.velocities()[0], [0.94, 0.0], rtol=1e-9, atol=1e-12)
-  np.testing.assert_allclose(env.physics.velocities()[1:], [[0.12, 0.08]] * 5, rtol=1e-9)
-  np.testing.assert_allclose(env.physics.headings(), np.pi / 2 / (1 + 5 * np.hypot(0.3, 0.2)))
+  np.testing.assert_allclose(env.physics.velocities()[0], [params.BALL.decay, 0.0], rtol=1e-9,
+                             atol=1e-12)
+  np.testing.assert_allclose(env.physics.velocities()[1:],
+                             [[0.3 * params.PLAYER.decay, 0.2 * params.PLAYER.decay]] * 5, rtol=1e-9)
+  np.testing.assert_allclose(env.physics.headings(), np.pi / 2 / (
+      1 + params.TURN.inertia_moment * np.hypot(0.3, 0.2)))
 
 
 def test_speed_caps_hold_in_a_crowd_with_noise():

@@ -7,7 +7,8 @@ import pytest
 
 from conftest import DASH
 from keepaway_mj import tasks
-from test_motion import TOL, Server, act, field, idle_for, outcomes, run, same, setup
+from test_motion import (BALL_DECAY, BOUNCE, PLAYER_DECAY, TOL, Server, act, field, idle_for,
+                         outcomes, run, same, setup)
 
 
 def test_a_ball_inside_a_player_is_split_evenly_whatever_the_masses():
@@ -18,7 +19,7 @@ def test_a_ball_inside_a_player_is_split_evenly_whatever_the_masses():
   # After moving the ball is at (0.2, 0): split to 0.1925 m either side of (0.1, 0).
   np.testing.assert_allclose(trace[0][0][0], [0.1 + 0.1925, 0.0], atol=TOL)
   np.testing.assert_allclose(trace[0][0][1], [0.1 - 0.1925, 0.0], atol=TOL)
-  np.testing.assert_allclose(trace[0][1][0], [0.0, -0.1 * 0.94], atol=TOL)
+  np.testing.assert_allclose(trace[0][1][0], [0.0, BOUNCE * BALL_DECAY], atol=TOL)
   np.testing.assert_allclose(trace[0][1][1], [0.0, 0.0], atol=TOL)
   assert env.physics.collisions == 2
 
@@ -43,10 +44,10 @@ def test_only_objects_that_collided_bounce():
                  vel=[[1.0, 0.0], [0.1, 0.0], [-0.1, 0.0], [0.2, 0.1]])
   trace = run(env, server, idle_for(5, 1))
   v = trace[0][1]
-  np.testing.assert_allclose(v[1], [-0.1 * 0.4 * 0.1, 0.0], atol=TOL)
-  np.testing.assert_allclose(v[2], [0.1 * 0.4 * 0.1, 0.0], atol=TOL)
-  np.testing.assert_allclose(v[0], [0.94, 0.0], atol=TOL)
-  np.testing.assert_allclose(v[3], [0.08, 0.04], atol=TOL)
+  np.testing.assert_allclose(v[1], [BOUNCE * PLAYER_DECAY * 0.1, 0.0], atol=TOL)
+  np.testing.assert_allclose(v[2], [-BOUNCE * PLAYER_DECAY * 0.1, 0.0], atol=TOL)
+  np.testing.assert_allclose(v[0], [BALL_DECAY, 0.0], atol=TOL)
+  np.testing.assert_allclose(v[3], [0.2 * PLAYER_DECAY, 0.1 * PLAYER_DECAY], atol=TOL)
 
 
 def test_players_only_just_apart_do_not_collide():

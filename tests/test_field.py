@@ -79,7 +79,7 @@ def test_damping_makes_one_step_multiply_the_velocity_by_the_decay():
   np.testing.assert_allclose(data.qvel[slides], 3.0 * decay[slides], rtol=1e-12)
   np.testing.assert_allclose(data.qpos - q0, dt * data.qvel, atol=1e-12)
   ball_x = model.jnt_dofadr[model.joint("ball_x").id]
-  assert data.qvel[ball_x] == pytest.approx(3.0 * 0.94, rel=1e-12)
+  assert data.qvel[ball_x] == pytest.approx(3.0 * params.BALL.decay, rel=1e-12)
 
 
 def test_geoms_are_for_display_only():

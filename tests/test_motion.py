@@ -1,6 +1,9 @@
 """Exact server motion: every cycle of the task equals a plain-Python transcription of the
 soccer server's cycle (reference sheet, "Commands", "The cycle, in the server's order",
-"Collisions"), written here independently of keepaway_mj/tasks/actuation.py."""
+"Collisions"), written here independently of keepaway_mj/tasks/actuation.py.  Its numbers
+are the server's own as `params` holds them, in the server's units; the figures the sheet
+quotes (a kicked ball rolls 2.7, 5.238, 7.62372 m) are worked out from them as the server
+does, cycle by cycle."""
 
 import copy
 import functools
@@ -10,20 +13,42 @@ import numpy as np
 import pytest
 
 from conftest import DASH, KICK, NONE, TURN
-from keepaway_mj import tasks
+from keepaway_mj import params, tasks
 
-# The server's numbers (v9), straight from the reference sheet, in its units.
-BALL_RADIUS, PLAYER_RADIUS = 0.085, 0.3
-BALL_DECAY, PLAYER_DECAY = 0.94, 0.4
-BALL_SPEED_MAX, PLAYER_SPEED_MAX = 2.7, 1.0
-BALL_ACCEL_MAX, PLAYER_ACCEL_MAX = 2.7, 1.0
-KICKABLE = 0.3 + 0.085 + 0.7                 # 1.085 m, centre to centre
-KICKABLE_MARGIN = 0.7
-KICK_POWER_RATE, DASH_POWER_RATE = 0.027, 0.006
-INERTIA_MOMENT = 5.0
-NECK_MAX = math.radians(90.0)
-COLLISION_PASSES, BOUNCE = 10, -0.1
+BALL_RADIUS, PLAYER_RADIUS = params.BALL.radius, params.PLAYER.radius
+BALL_DECAY, PLAYER_DECAY = params.BALL.decay, params.PLAYER.decay
+BALL_SPEED_MAX, PLAYER_SPEED_MAX = params.BALL.speed_max, params.PLAYER.speed_max
+BALL_ACCEL_MAX, PLAYER_ACCEL_MAX = params.BALL.accel_max, params.PLAYER.accel_max
+KICKABLE_MARGIN = params.KICK.kickable_margin
+TOUCH = PLAYER_RADIUS + BALL_RADIUS
+KICKABLE = TOUCH + KICKABLE_MARGIN           # centre to centre
+KICK_POWER_RATE, DASH_POWER_RATE = params.KICK.power_rate, params.DASH.power_rate
+KICK_FULL = params.KICK.power_max * KICK_POWER_RATE      # a full kick at f = 1, m/cycle²
+DASH_FULL = params.DASH.power_max * DASH_POWER_RATE      # a full dash, m/cycle²
+DIR_WEIGHT, DIST_WEIGHT = params.KICK.dir_weight, params.KICK.dist_weight
+INERTIA_MOMENT = params.TURN.inertia_moment
+NECK_MAX = math.radians(params.TURN.neck_max_deg)
+COLLISION_PASSES, BOUNCE = params.COLLISION.passes, params.COLLISION.bounce
 TOL = 1e-9
+
+
+def rolled(speed, decay, cycles, accel=0.0, pushes=0, speed_max=math.inf):
+  """How far a body starting at `speed` has moved after each of `cycles` cycles, as the server
+  moves it: pushed by `accel` in the first `pushes` (speed capped), moved, then decayed."""
+  out, x = [], 0.0
+  for k in range(cycles):
+    if k < pushes:
+      speed = min(speed + accel, speed_max)
+    x += speed
+    out.append(x)
+    speed *= decay
+  return out
+
+
+def kick_factor(distance, angle_deg):
+  """The server's kick effectiveness for a ball `distance` m away, `angle_deg` off the body."""
+  gap = max(distance - TOUCH, 0.0)
+  return 1.0 - DIR_WEIGHT * abs(angle_deg) / 180.0 - DIST_WEIGHT * gap / KICKABLE_MARGIN
 
 
 def wrap(a):
@@ -69,10 +94,8 @@ class Server:
         dy = self.pos[0][1] - self.pos[i + 1][1]
         distance = math.hypot(dx, dy)
         if distance <= KICKABLE:
-          off = abs(math.degrees(wrap(math.atan2(dy, dx) - h)))
-          # f is in [0.5, 1] (the sheet): the gap is never negative.
-          gap = max(distance - (PLAYER_RADIUS + BALL_RADIUS), 0.0)
-          f = 1.0 - 0.25 * off / 180.0 - 0.25 * gap / KICKABLE_MARGIN
+          off = math.degrees(wrap(math.atan2(dy, dx) - h))
+          f = kick_factor(distance, off)         # in [0.5, 1] (the sheet): the gap is never negative
           a = power * KICK_POWER_RATE * f
           angle = h + math.radians(moment)
           accel[0][0] += a * math.cos(angle)           # kicks of several players add up
@@ -240,11 +263,11 @@ def idle_for(players, cycles):
 def test_a_kicked_ball_rolls_the_servers_distances():
   env = field()
   # Keeper 0 at the origin facing +x, the ball touching it straight ahead: f = 1.
-  server = setup(env, [[0.385, 0.0], [0.0, 0.0]])
+  server = setup(env, [[TOUCH, 0.0], [0.0, 0.0]])
   trace = run(env, server, [act(5, p0=(KICK, 1.0, 0.0))] + idle_for(5, 19))
-  rolled = [pos[0, 0] - 0.385 for pos, _, _ in trace]
-  np.testing.assert_allclose(rolled[:4], [2.7, 5.238, 7.62372, 9.866297], atol=TOL)
-  np.testing.assert_allclose(trace[0][1][0], [2.7 * 0.94, 0.0], atol=TOL)
+  moved = [pos[0, 0] - TOUCH for pos, _, _ in trace]
+  np.testing.assert_allclose(moved[:4], rolled(KICK_FULL, BALL_DECAY, 4), atol=TOL)
+  np.testing.assert_allclose(trace[0][1][0], [KICK_FULL * BALL_DECAY, 0.0], atol=TOL)
   np.testing.assert_allclose([pos[0, 1] for pos, _, _ in trace], 0.0, atol=TOL)
   np.testing.assert_allclose(trace[-1][0][1], [0.0, 0.0], atol=TOL)   # the kicker stays
 
@@ -256,10 +279,10 @@ def test_a_kick_at_an_angle_and_off_centre_ball():
   ball = 0.8 * np.array([math.cos(h - math.radians(30)), math.sin(h - math.radians(30))])
   server = setup(env, [ball, [0.0, 0.0]], heading=[h])
   trace = run(env, server, [act(5, p0=(KICK, 0.7, 0.5))] + idle_for(5, 19))
-  f = 1 - 0.25 * 30 / 180 - 0.25 * (0.8 - 0.385) / 0.7
-  v = 0.7 * 2.7 * f * np.array([math.cos(h + math.pi / 2), math.sin(h + math.pi / 2)])
+  f = kick_factor(0.8, 30)
+  v = 0.7 * KICK_FULL * f * np.array([math.cos(h + math.pi / 2), math.sin(h + math.pi / 2)])
   np.testing.assert_allclose(trace[0][0][0], ball + v, atol=TOL)
-  np.testing.assert_allclose(trace[0][1][0], 0.94 * v, atol=TOL)
+  np.testing.assert_allclose(trace[0][1][0], BALL_DECAY * v, atol=TOL)
 
 
 def test_a_full_dash_then_coasting():
@@ -268,11 +291,12 @@ def test_a_full_dash_then_coasting():
   server = setup(env, [[0.0, 0.0], [5.0, 5.0]], heading=[h])
   trace = run(env, server, [act(5, p0=(DASH, 1.0))] * 5 + idle_for(5, 15))
   along = [(pos[1] - [5.0, 5.0]) @ [math.cos(h), math.sin(h)] for pos, _, _ in trace]
-  np.testing.assert_allclose(along[:6], [0.6, 1.44, 2.376, 3.3504, 4.34016, 4.736064], atol=TOL)
+  dashed = rolled(0.0, PLAYER_DECAY, 6, DASH_FULL, 5, PLAYER_SPEED_MAX)    # 0.6, 1.44, 2.376 ...
+  np.testing.assert_allclose(along[:6], dashed, atol=TOL)
   across = [(pos[1] - [5.0, 5.0]) @ [-math.sin(h), math.cos(h)] for pos, _, _ in trace]
   np.testing.assert_allclose(across, 0.0, atol=TOL)
-  # Stored speeds are the moved distances times 0.4.
-  np.testing.assert_allclose(np.hypot(*trace[0][1][1]), 0.24, atol=TOL)
+  # Stored speeds are the moved distances times the decay.
+  np.testing.assert_allclose(np.hypot(*trace[0][1][1]), DASH_FULL * PLAYER_DECAY, atol=TOL)
 
 
 def test_a_dash_from_above_top_speed_is_clipped_to_the_speed_cap():
@@ -282,8 +306,8 @@ def test_a_dash_from_above_top_speed_is_clipped_to_the_speed_cap():
   server = setup(env, [[0.0, 0.0], [5.0, 5.0]], vel=[[0, 0], [0.45, 0.0]])
   trace = run(env, server, [act(5, p0=(DASH, 1.0))] * 20)
   moved = np.diff([5.0] + [pos[1, 0] for pos, _, _ in trace])
-  np.testing.assert_allclose(moved, 1.0, atol=TOL)
-  assert np.hypot(*trace[-1][1][1]) == pytest.approx(0.4, abs=TOL)
+  np.testing.assert_allclose(moved, PLAYER_SPEED_MAX, atol=TOL)
+  assert np.hypot(*trace[-1][1][1]) == pytest.approx(PLAYER_SPEED_MAX * PLAYER_DECAY, abs=TOL)
 
 
 def test_a_backward_dash():
@@ -292,7 +316,8 @@ def test_a_backward_dash():
   server = setup(env, [[0.0, 0.0], [5.0, 5.0]], heading=[h])
   trace = run(env, server, [act(5, p0=(DASH, -1.0))] * 5 + [act(5, p0=(DASH, -0.5))] * 15)
   along = [(pos[1] - [5.0, 5.0]) @ [math.cos(h), math.sin(h)] for pos, _, _ in trace]
-  np.testing.assert_allclose(along[:5], [-0.6, -1.44, -2.376, -3.3504, -4.34016], atol=TOL)
+  np.testing.assert_allclose(along[:5], -np.array(
+      rolled(0.0, PLAYER_DECAY, 5, DASH_FULL, 5, PLAYER_SPEED_MAX)), atol=TOL)
   np.testing.assert_allclose(trace[-1][2][0], h, atol=TOL)   # backward: the heading stays
 
 
@@ -400,7 +425,7 @@ def test_a_ball_kicked_into_a_player_bounces_back():
   server = setup(env, [[0.5, 0.0], [0.0, 0.0], [5.7, 0.1]])
   trace = run(env, server, [act(5, p0=(KICK, 1.0, 0.0))] + idle_for(5, 19))
   ball, keeper = trace[1][0][0], trace[1][0][2]
-  assert np.hypot(*(ball - keeper)) == pytest.approx(0.385, abs=TOL)
+  assert np.hypot(*(ball - keeper)) == pytest.approx(TOUCH, abs=TOL)
   assert trace[1][1][0][0] < 0                        # the ball's velocity × −0.1
   assert server.collided == [] and env.physics.collisions == 0   # later cycles: apart
   assert trace[1][0][2][0] > 5.7                      # the keeper was pushed
@@ -410,10 +435,10 @@ def test_a_ball_passes_through_a_player_between_two_cycles():
   env = field()
   # The ball is at 3.085 m after one cycle and 5.623 m after two; a keeper at 4.35 m is
   # 1.27 m from both end positions, so nothing collides although the path crosses him.
-  server = setup(env, [[0.385, 0.0], [0.0, 0.0], [4.35, 0.0]])
+  server = setup(env, [[TOUCH, 0.0], [0.0, 0.0], [4.35, 0.0]])
   trace = run(env, server, [act(5, p0=(KICK, 1.0, 0.0))] + idle_for(5, 9))
-  rolled = [pos[0, 0] - 0.385 for pos, _, _ in trace]
-  np.testing.assert_allclose(rolled[:4], [2.7, 5.238, 7.62372, 9.866297], atol=TOL)
+  moved = [pos[0, 0] - TOUCH for pos, _, _ in trace]
+  np.testing.assert_allclose(moved[:4], rolled(KICK_FULL, BALL_DECAY, 4), atol=TOL)
   np.testing.assert_allclose(trace[-1][0][2], [4.35, 0.0], atol=0)
 
 
@@ -441,16 +466,17 @@ def test_a_negative_kick_kicks_opposite():
   for (p, v, _), (q, w, _) in zip(negative, positive):
     np.testing.assert_allclose(p, q, atol=TOL)
     np.testing.assert_allclose(v, w, atol=TOL)
-  f = 1 - 0.25 * 90 / 180 - 0.25 * 0.115 / 0.7
-  np.testing.assert_allclose(negative[0][0][0], [0.0, 0.5 + 2.7 * f], atol=TOL)
+  np.testing.assert_allclose(negative[0][0][0], [0.0, 0.5 + KICK_FULL * kick_factor(0.5, 90)],
+                             atol=TOL)
 
 
 def test_two_kicks_add_up_before_the_clip():
   env = field()
-  # Two keepers either side kick the ball the same way: 2 × 2.7·f is clipped to 2.7.
+  # Two keepers either side kick the ball the same way: twice a full kick's f is clipped to the
+  # ball's top speed.
   server = setup(env, [[0.0, 0.0], [-0.5, 0.0], [0.5, 0.0]], heading=[0.0, math.pi])
   trace = run(env, server, [act(5, p0=(KICK, 1.0, 0.5), p1=(KICK, 1.0, -0.5))] + idle_for(5, 5))
-  np.testing.assert_allclose(trace[0][1][0], [0.0, 2.7 * 0.94], atol=TOL)
+  np.testing.assert_allclose(trace[0][1][0], [0.0, BALL_SPEED_MAX * BALL_DECAY], atol=TOL)
 
 
 def test_a_crowd_of_overlaps_is_split_like_the_server():
@@ -489,7 +515,7 @@ def test_random_states_and_commands_match_the_transcription(seed):
       pos = rng.uniform(-1.0, 1.0, (n + 1, 2)) * 0.8 * math.sqrt(n + 1)
       d = np.hypot(*(pos[:, None] - pos[None]).transpose(2, 0, 1))
       reach = np.full((n + 1, n + 1), 0.6)
-      reach[0, :] = reach[:, 0] = 0.385
+      reach[0, :] = reach[:, 0] = TOUCH
       if (d[np.triu_indices(n + 1, 1)] >= reach[np.triu_indices(n + 1, 1)]).all():
         break
     vel = np.vstack([rng.uniform(-1.8, 1.8, (1, 2)), rng.uniform(-0.28, 0.28, (n, 2))])

@@ -1,14 +1,16 @@
 """Figure 2: decision steps only with the ball, and one decision per (multi-kick) pass."""
 
+import math
+
 import numpy as np
 
 from conftest import DASH, KICK, TURN, idle, place
-from keepaway_mj import params, tasks
+from keepaway_mj import params, server, tasks
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policies import DecisionPolicy
 from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.experiments.runner import Recorder, Runner
-from keepaway_mj.skills import GETOPEN, GOTOBALL
+from keepaway_mj.skills import GETOPEN, GOTOBALL, motion
 
 
 class AlwaysPass(DecisionPolicy):
@@ -51,11 +53,16 @@ def test_a_multi_kick_pass_is_one_decision():
   env = tasks.load(noise=False, seed=0)
   policy = AlwaysPass()
   team = Team(3, 2, 20.0, policy)
-  # The ball lies 1 m off keeper 0's left side, where a kick has f ≈ 0.66: a 13 m pass
-  # from there would need 112% of full power (over the 105% allowed), so the pass
+  # The ball lies 1 m off keeper 0's left side, where a kick has f ≈ 0.66: a 14.5 m pass
+  # from there would need about 117% of full power (over the 105% allowed), so the pass
   # first kicks the ball in front of the body and sends it with a second kick.
-  positions = np.array([[-5.0, 1.0], [-5.0, 0.0], [8.0, 0.0], [9.0, 9.0], [9.0, -9.0],
-                        [9.5, -8.0]])
+  distance, F = 14.5, params.FRAMEWORK
+  f = server.kick_effectiveness(1.0, math.pi / 2, params.TOUCH, params.KICK.kickable_margin,
+                                params.KICK.dir_weight, params.KICK.dist_weight)
+  start = motion.start_speed(math.hypot(distance, 1.0), F.pass_arrival_speed, params.BALL.decay)
+  assert start / (params.KICK_ACCEL_FULL * f) > F.pass_power_margin
+  positions = np.array([[-5.0, 1.0], [-5.0, 0.0], [-5.0 + distance, 0.0], [9.0, 9.0],
+                        [9.0, -9.0], [9.5, -8.0]])
   step = placed(env, positions, np.zeros(5))
   team.reset()
   kicks = 0

@@ -94,14 +94,15 @@ def test_a_kick_to_a_spot_lands_there_next_cycle(ball, target):
 
 @pytest.mark.parametrize("distance", [6.0, 10.0, 15.0, -10.0])
 def test_a_pass_leaves_at_pass_speed_and_arrives_at_1_2_m_per_cycle(distance):
-  # v0 = 1.2 + D·0.06: a ball at stored speed v has covered (v0 − v)/0.06 m, so it is
-  # at 1.2 m/cycle just as it has covered D.  -10: a pass straight back through the body.
+  # v0 = 1.2 + D·(1 − 0.94): a ball at stored speed v has covered (v0 − v)/(1 − 0.94) m, so
+  # it is at 1.2 m/cycle just as it has covered D.  -10: a pass straight back through the body.
+  arrival, loss = C["pass_arrival_speed"], 1.0 - C["ball_decay"]
   env = field([0.7, 0.0], [0.0, 0.0])
   out = np.zeros(4)
   pos, vel = beliefs([0.7, 0.0], [0.0, 0.0], others=[[distance, 0.0]])
   assert pass_ball(ME, pos, vel, 0.0, 2, False, C, out)
   v0 = pass_speed(abs(distance - 0.7), C)
-  assert v0 == pytest.approx(1.2 + abs(distance - 0.7) * 0.06)
+  assert v0 == pytest.approx(arrival + abs(distance - 0.7) * loss)
   send(env, 0, out)
   start = np.array([0.7, 0.0])
   covered, speed = [], []
@@ -113,10 +114,10 @@ def test_a_pass_leaves_at_pass_speed_and_arrives_at_1_2_m_per_cycle(distance):
     send(env, 0, np.zeros(4))
   covered, speed = np.array(covered), np.array(speed)
   assert covered[0] == pytest.approx(v0, abs=1e-9)             # one kick sent it at v0
-  np.testing.assert_allclose(speed, v0 - 0.06 * covered, atol=1e-9)
+  np.testing.assert_allclose(speed, v0 - loss * covered, atol=1e-9)
   arrived = np.argmax(covered >= abs(distance - 0.7))
   assert covered[arrived] >= abs(distance - 0.7)
-  assert 1.2 - 0.06 * speed[arrived] / 0.94 <= speed[arrived] <= 1.2 + 1e-9
+  assert arrival - loss * speed[arrived] / C["ball_decay"] <= speed[arrived] <= arrival + 1e-9
 
 
 def test_a_pass_from_a_weak_spot_first_brings_the_ball_in_front_then_arrives():
@@ -143,7 +144,7 @@ def test_a_pass_from_a_weak_spot_first_brings_the_ball_in_front_then_arrives():
     if d < closest:
       closest, at = d, np.hypot(*vel[0])
     env.step(idle(env))
-  assert closest < 1.0 and at == pytest.approx(1.2, abs=0.1)
+  assert closest < 1.0 and at == pytest.approx(C["pass_arrival_speed"], abs=0.1)
 
 
 INTERCEPTIONS = [  # me, heading, ball, ball velocity, my velocity
@@ -297,7 +298,8 @@ def test_intercept_close_gives_no_command_beyond_its_range():
   # within two cycles.  Only a believed ball faster than the server allows tests the cut:
   # next cycle's ball 0.5 m ahead, which a turn would otherwise take.
   limit = 3 * C["player_speed_max"] + (1 + C["ball_decay"]) * C["ball_speed_max"] + KICKABLE
-  assert limit == pytest.approx(3 * params.PLAYER.speed_max + 1.94 * 2.7 + 1.085)
+  assert limit == pytest.approx(3 * params.PLAYER.speed_max + (1 + params.BALL.decay)
+                                * params.BALL.speed_max + params.KICKABLE_RADIUS)
   for distance, expected in ((limit - 0.01, True), (limit + 0.01, False)):
     has, out = close_command((distance, 0.0), (0.5 - distance, 0.0), (0.0, 0.0), (0.0, 0.0),
                              math.pi / 2)

@@ -74,6 +74,8 @@ class Constants(NamedTuple):
   lost_confidence: float
   known_confidence: float
   move_angle: float
+  move_turn_limit: int
+  move_brake_turns: int
   intercept_horizon: int
   intercept_line_factor: float
   intercept_backward_range: float

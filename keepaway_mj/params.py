@@ -155,6 +155,8 @@ class Framework:
   lost_confidence: float = 0.9          # the ball counts as lost below this
   known_confidence: float = 0.88        # a player believed with less is ignored
   move_angle_deg: float = 7.0           # moveToPos: dash if the target is this close to the body line
+  move_turn_limit: int = 5              # directTowards counts at most this many turns ...
+  move_brake_turns: int = 3             # ... and with this many or more, moveToPos brakes first
   intercept_horizon: int = 30           # cycles an interception looks ahead
   intercept_line_factor: float = 0.9    # × kickable radius: a point this close to the body line needs no turn
   intercept_backward_range: float = 2.5  # m: dash backward to a point this close behind

@@ -1,10 +1,11 @@
 """GetOpen: move to the least congested grid point that a pass can reach unblocked.
 
-Candidates are a 5×5 grid over the central 70% of the region.  A point counts only
-if no taker lies in the cone from the expected pass origin to it (perpendicular
-distance under 0.3 × the along-line distance, and between the two); among those the
-lowest sum of 1/distance to every other player wins.  If none counts: the centre.
-The player runs there with moveToPos and, once within 1.5 m, turns to face the ball.
+Candidates are a getopen_grid × getopen_grid grid over the central getopen_span of the
+region.  A point counts only if no taker lies in the cone from the expected pass origin to
+it (perpendicular distance under pass_cone × the along-line distance, and between the two);
+among those the lowest sum of 1/distance to every other player wins.  If none counts: the
+centre.  The player runs there with moveToPos and, once within getopen_face_range, turns to
+face the ball.
 """
 
 import math
@@ -12,13 +13,17 @@ import math
 from keepaway_mj.kernels import kernel
 from keepaway_mj.skills.movement import move_to, turn_toward
 
+# Guards, not tuning: a pass shorter than this has no cone, and a player nearer a point
+# than this counts as this near (no division by zero).
+NO_LENGTH, NEAREST = 1e-9, 0.1
+
 
 @kernel
 def pass_blocked(origin_x, origin_y, x, y, pos, takers_from, c):
   """Whether any taker (objects takers_from..) stands in the pass cone from origin to (x, y)."""
   dx, dy = x - origin_x, y - origin_y
   length = math.sqrt(dx * dx + dy * dy)
-  if length < 1e-9:
+  if length < NO_LENGTH:
     return False
   ux, uy = dx / length, dy / length
   for j in range(takers_from, pos.shape[0]):
@@ -35,7 +40,7 @@ def congestion(x, y, pos, me):
   total = 0.0
   for j in range(1, pos.shape[0]):
     if j != me:
-      total += 1.0 / max(math.sqrt((pos[j, 0] - x) ** 2 + (pos[j, 1] - y) ** 2), 0.1)
+      total += 1.0 / max(math.sqrt((pos[j, 0] - x) ** 2 + (pos[j, 1] - y) ** 2), NEAREST)
   return total
 
 

@@ -3,9 +3,9 @@
 After the framework: a player going for the ball looks at the ball, a keeper getting
 open looks at the region's centre, and a player that has lost the ball aligns its
 neck with its body while the body turns to search.  A keeper with the ball in reach
-sees it anyway (everything within 3 m is sensed), so its neck scans the players
-instead, looking at the one seen longest ago; a 90° cone would otherwise never
-show it the takers behind its back.
+sees it anyway (everything within the visible distance is sensed), so its neck scans
+the players instead, looking at the one seen longest ago; the limited vision's cone
+would otherwise never show it the takers behind its back.
 """
 
 import math

@@ -31,8 +31,8 @@ def dash_along(heading, vx, vy, distance, c, out):
 @kernel
 def body_line_tolerance(distance, c):
   """How far off the body line a point may lie before an interception turns toward it:
-  0.9 × the kickable radius, doubled beyond 10 m and tripled beyond 20 m (strictly beyond, as
-  `predictCommandTurnTowards` has it)."""
+  intercept_line_factor × the kickable radius, doubled beyond hold_range_near and tripled
+  beyond hold_range_far (strictly beyond, as `predictCommandTurnTowards` has it)."""
   tol = c.intercept_line_factor * c.kickable_radius
   if distance > c.hold_range_far:
     return 3.0 * tol
@@ -46,13 +46,15 @@ def move_to(x, y, vx, vy, heading, tx, ty, intercepting, c, out):
   """One command toward (tx, ty); fills `out`.
 
   Intercepting (GoToBall): the target is judged from where the player will be next
-  cycle; it dashes if the target is within 7° of the body line or within the body-line
-  tolerance of it, backward to a point close behind, else it turns toward the target.
+  cycle; it dashes if the target is within move_angle of the body line or within the
+  body-line tolerance of it, backward to a point close behind (within
+  intercept_backward_range), else it turns toward the target.
 
-  Otherwise the framework's moveToPos(P, 7°): the target is judged from where the player
-  would coast to a stop.  Within 7° it dashes; else `directTowards` counts the turns it
-  would take, and with one or two it turns toward the target as seen from two cycles'
-  coasting, while with three or more it first brakes (a dash to where it stands).
+  Otherwise the framework's moveToPos(P, move_angle): the target is judged from where the
+  player would coast to a stop.  Within move_angle it dashes; else `directTowards` counts the
+  turns it would take (at most move_turn_limit), and with fewer than move_brake_turns it
+  turns toward the target as seen from two cycles' coasting, while with more it first brakes
+  (a dash to where it stands).
   """
   speed = math.sqrt(vx * vx + vy * vy)
   ahead = (tx - x) * math.cos(heading) + (ty - y) * math.sin(heading)
@@ -75,12 +77,12 @@ def move_to(x, y, vx, vy, heading, tx, ty, intercepting, c, out):
     dash_along(heading, vx, vy, ahead, c, out)
     return
   turns, h, v = 0, heading, speed
-  while abs(delta) > c.move_angle and turns < 5:
+  while abs(delta) > c.move_angle and turns < c.move_turn_limit:
     turns += 1
     h = wrap_angle(h + turn_effect(turn_moment(delta, v, c), v, c))
     v *= c.player_decay
     delta = wrap_angle(aim - h)
-  if turns >= 3:
+  if turns >= c.move_brake_turns:
     dash_along(heading, vx, vy, 0.0, c, out)
     return
   two = travelled_by_terms(2, c.player_decay)
@@ -89,7 +91,7 @@ def move_to(x, y, vx, vy, heading, tx, ty, intercepting, c, out):
 
 @kernel
 def _move_choice(x, y, vx, vy, ux, uy, tx, ty, n, c):
-  """predictCommandToMoveToPos(P, n, 2.5)'s command for a player at (x, y) moving (vx, vy)
+  """predictCommandToMoveToPos(P, n, intercept_backward_range)'s command for a player at (x, y) moving (vx, vy)
   with its body along the unit vector (ux, uy): (TURN, moment) or (DASH, power), both in
   the action's units.  See `move_command`; vectors, not angles, as the interception search
   calls it thousands of times a cycle."""
@@ -121,7 +123,7 @@ def _move_choice(x, y, vx, vy, ux, uy, tx, ty, n, c):
 
 @kernel
 def move_command(x, y, vx, vy, heading, tx, ty, n, c, out):
-  """predictCommandToMoveToPos(P, n, 2.5): fills `out` with the turn or the paced dash that
+  """predictCommandToMoveToPos(P, n, intercept_backward_range): fills `out` with the turn or the paced dash that
   takes the player to (tx, ty) in `n` cycles.
 
   It turns while P lies farther off the body line (drawn through where the player coasts

@@ -1,14 +1,14 @@
 """The takers' strategies, registered in `TAKERS` by name.
 
 "framework-2005" (the default), after the keepaway framework: the taker nearest the
-ball goes to it and, with the ball kickable, holds it with holdBall(0.3) (the ball
-0.595 m from the body).  The second, seeing its teammate nearest the ball of all players
+ball goes to it and, with the ball kickable, holds it with holdBall(taker_hold_ratio) (the
+ball taker_hold_distance from the body).  The second, seeing its teammate nearest the ball of all players
 and within kicking range, only turns its body to the ball; otherwise (a keeper nearer the
 ball included) it goes to the ball too.  A third or later taker marks a
 keeper: it stands between the ball and the keeper it is nearest to.
 
 "paper-2001", the 2001 paper's rule: every taker calls GoToBall and, on reaching the
-ball, holds it (with the same holdBall(0.3) as the framework's takers).
+ball, holds it (with the same holdBall as the framework's takers).
 
 In both, a taker that has lost the ball searches for it (`play` sees to that).  A
 strategy is a numba function with `framework_2005`'s signature.  To add one, register
@@ -56,8 +56,8 @@ def rank_to_ball(pos, me, first, last):
 
 @kernel
 def _hold_or_go(me, pos, vel, facing, conf, heading, keepers, chase, c, out):
-  """Holds a kickable ball away from the keeper nearest it (holdBall(0.3)), or goes to the
-  ball; the skill."""
+  """Holds a kickable ball away from the keeper nearest it (holdBall(taker_hold_ratio)), or
+  goes to the ball; returns the skill."""
   bx, by = pos[0, 0], pos[0, 1]
   if (bx - pos[me, 0]) ** 2 + (by - pos[me, 1]) ** 2 <= c.kickable_radius ** 2:
     opp = nearest(pos, bx, by, 1, keepers + 1, -1)

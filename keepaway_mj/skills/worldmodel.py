@@ -7,7 +7,7 @@ of last cycle, which the agent knows, and bounces off the agent by the server's
 collision rule if it ends overlapping it.  A ball an opponent can kick is believed
 at rest (the framework's "opp has it": its next kick is unknown, so its free path
 says nothing).  The agent's own state comes from sense_body every cycle.  Confidence
-is 1 − age/100 (age in cycles since last seen).  With full vision everything is seen
+is 1 − age/confidence_cycles (age in cycles since last seen).  With full vision everything is seen
 every cycle, so the beliefs are the exact state, but for that ball's velocity.
 """
 
@@ -109,7 +109,7 @@ def _own_collision(pos, vel, me, c):
 
   The agent's own position is exact (sense_body), so, as the framework's sense_body
   collision test does, it can tell that the ball hit it: the ball is put touching
-  it along the line of centres and its velocity multiplied by −0.1.  A pass that
+  it along the line of centres and its velocity multiplied by collision_bounce.  A pass that
   reaches the receiver between two sees stops there instead of flying on through it.
   (Other players' positions are only beliefs; the same rule applied to them
   measured worse.)

@@ -62,9 +62,11 @@ def test_a_full_dash_tends_to_1_m_per_cycle_and_the_stored_speed_to_0_4(big_env)
     env.step(command(env, 0, DASH, 1.0))
     speeds.append(speed(env.physics.velocities()[1]))
     moved.append(np.hypot(*(env.physics.positions()[1] - before)))
-  expected = [0.6 * (1 - 0.4 ** k) / 0.6 for k in range(1, 13)]      # 1 − 0.4^k
+  a, d = params.DASH_ACCEL_FULL, params.PLAYER.decay
+  expected = [min(a * (1 - d ** k) / (1 - d), params.PLAYER.speed_max)          # 1 − 0.4^k
+              for k in range(1, 13)]
   np.testing.assert_allclose(moved, expected, rtol=1e-9)
-  np.testing.assert_allclose(speeds, 0.4 * np.array(expected), rtol=1e-9)
+  np.testing.assert_allclose(speeds, d * np.array(expected), rtol=1e-9)
 
 
 def test_stored_velocities_above_the_cap_are_not_clipped_without_an_acceleration(big_env):
@@ -96,25 +98,29 @@ def kick_from(env, distance, angle_deg, power=1.0):
   return speed(env.physics.velocities()[0]) / params.BALL.decay
 
 
+def kick_factor(distance, angle_deg):
+  """The reference sheet's kick effectiveness f, with params' numbers."""
+  k = params.KICK
+  gap = max(distance - params.TOUCH, 0.0)
+  return 1 - k.dir_weight * abs(angle_deg) / 180 - k.dist_weight * gap / k.kickable_margin
+
+
 def test_kickable_radius_is_1_085_m(big_env):
-  assert kick_from(big_env, 1.08, 0.0) > 1.0
-  assert kick_from(big_env, params.KICKABLE_RADIUS, 0.0) == pytest.approx(2.7 * 0.75)
-  assert kick_from(big_env, 1.0851, 0.0) == 0.0
+  reach = params.KICKABLE_RADIUS
+  assert kick_from(big_env, reach - 0.005, 0.0) > 1.0
+  assert kick_from(big_env, reach, 0.0) == pytest.approx(
+      params.KICK_ACCEL_FULL * kick_factor(reach, 0.0))          # 2.7 · 0.75
+  assert kick_from(big_env, reach + 1e-4, 0.0) == 0.0
 
 
-@pytest.mark.parametrize("distance,angle_deg,factor", [
-    (0.40, 0.0, 1 - 0.25 * 0.015 / 0.7),
-    (1.085, 0.0, 0.75),
-    (0.735, 90.0, 1 - 0.125 - 0.125),
-    (0.735, -90.0, 0.75),
-    (1.08, 179.0, 1 - 0.25 * 179 / 180 - 0.25 * 0.695 / 0.7),
-    (0.50, 45.0, 1 - 0.25 * 45 / 180 - 0.25 * 0.115 / 0.7),
-])
-def test_kick_factor_depends_on_angle_and_gap(big_env, distance, angle_deg, factor):
+@pytest.mark.parametrize("distance,angle_deg", [
+    (0.40, 0.0), (params.KICKABLE_RADIUS, 0.0), (0.735, 90.0), (0.735, -90.0), (1.08, 179.0),
+    (0.50, 45.0)])
+def test_kick_factor_depends_on_angle_and_gap(big_env, distance, angle_deg):
   # The ball lies `angle_deg` off the heading and is kicked away, so its speed is 2.7·power·f.
-  assert kick_from(big_env, distance, angle_deg) == pytest.approx(2.7 * factor, rel=1e-9)
-  assert kick_from(big_env, distance, angle_deg, power=0.5) == pytest.approx(
-      1.35 * factor, rel=1e-9)
+  full = params.KICK_ACCEL_FULL * kick_factor(distance, angle_deg)
+  assert kick_from(big_env, distance, angle_deg) == pytest.approx(full, rel=1e-9)
+  assert kick_from(big_env, distance, angle_deg, power=0.5) == pytest.approx(0.5 * full, rel=1e-9)
 
 
 def test_kick_caps_the_ball_at_2_7_m_per_cycle(big_env):
@@ -126,7 +132,8 @@ def test_kick_caps_the_ball_at_2_7_m_per_cycle(big_env):
   velocities[0] = [2.0, 0.0]
   place(env, positions, velocities, np.zeros(5))
   env.step(command(env, 0, KICK, 1.0))
-  assert speed(env.physics.velocities()[0]) == pytest.approx(2.7 * params.BALL.decay, rel=1e-9)
+  assert speed(env.physics.velocities()[0]) == pytest.approx(
+      params.BALL.speed_max * params.BALL.decay, rel=1e-9)
 
 
 def test_a_full_kick_from_rest_rolls_the_whole_decay_series():
@@ -212,8 +219,9 @@ def test_dash_noise_is_uniform_within_0_1_times_the_new_speed():
   for _ in range(4000):
     place(env, positions, np.zeros((6, 2)), [h, 0, 0, 0, 0])
     env.step(command(env, 0, DASH, 1.0))
-    samples.append(env.physics.velocities()[1] / 0.4 - 0.6 * np.array([np.cos(h), np.sin(h)]))
-  check_uniform(samples, 0.06)
+    samples.append(env.physics.velocities()[1] / params.PLAYER.decay
+                   - params.DASH_ACCEL_FULL * np.array([np.cos(h), np.sin(h)]))
+  check_uniform(samples, params.PLAYER.rand * params.DASH_ACCEL_FULL)
 
 
 @pytest.mark.parametrize("stored,moment,mean_deg", [(0.0, 0.5, 90.0), (0.2, 1.0, 90.0),
@@ -268,8 +276,9 @@ def test_speed_caps_hold_in_a_crowd_with_noise():
   env = tasks.load(keepers=11, takers=11, region=8.0, noise=True, seed=8)
   rng = np.random.default_rng(8)
   n = env.task.players
-  player_bound = 0.4 * 1.0 * (1 + math.sqrt(2) * 0.1)
-  ball_factor = 0.94 * (1 + math.sqrt(2) * 0.05)
+  ball, player = params.BALL, params.PLAYER
+  player_bound = player.decay * player.speed_max * (1 + math.sqrt(2) * player.rand)
+  ball_factor = ball.decay * (1 + math.sqrt(2) * ball.rand)
   env.reset()
   stored = np.zeros(n + 1)
   fastest_player, resets, kicked = 0.0, 0, 0
@@ -287,8 +296,8 @@ def test_speed_caps_hold_in_a_crowd_with_noise():
       np.testing.assert_array_equal(s, 0.0)
     else:
       assert np.all(s[1:] <= player_bound + 1e-12)
-      assert s[0] <= ball_factor * max(2.7, stored[0]) + 1e-12
+      assert s[0] <= ball_factor * max(ball.speed_max, stored[0]) + 1e-12
     stored = s
     fastest_player = max(fastest_player, s[1:].max())
-  assert fastest_player > 0.4          # noise pushed players past decay · speed_max
+  assert fastest_player > player.decay * player.speed_max      # noise pushed players past it
   assert resets > 10 and kicked > 100

@@ -222,8 +222,8 @@ def test_taken_range_is_strictly_within_the_kickable_radius(quiet_env):
   env = quiet_env
   referee = env.task.referee
   r = params.KICKABLE_RADIUS
-  assert r == pytest.approx(1.085)
-  for distance, counted in ((1.08, True), (np.nextafter(r, 0), True), (r, False),
+  assert r == pytest.approx(params.PLAYER.radius + params.BALL.radius + params.KICK.kickable_margin)
+  for distance, counted in ((r - 0.005, True), (np.nextafter(r, 0), True), (r, False),
                             (1.09, False)):
     referee.reset()
     hold_still(env, False, True, distance)

@@ -41,7 +41,7 @@ def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, passing_
   `passing_to` holds the target object of a pass under way, or −1; it is cleared
   once the ball is out of the passer's reach.  A teammate's interception is judged from
   its body direction as last seen (`facing`), or as if it faced the ball if never seen.
-  `chase` is this forward's interception memory (`gotoball.intercept_ball`).
+  `chase` is this forward's interception memory (`interception.intercept_ball`).
   """
   i = me - 1
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]

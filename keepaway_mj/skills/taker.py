@@ -129,7 +129,7 @@ def play(strategy, me, pos, vel, facing, conf, heading, neck, keepers, chase, c,
   """Taker `me`'s command by strategy number `strategy`, which plays only while the
   taker believes it knows where the ball is; else it searches for the ball.  `conf` holds
   the taker's confidence in every object, `chase` its interception memory
-  (`gotoball.intercept_ball`).
+  (`interception.intercept_ball`).
 
   A branch per strategy, not a function argument: numba would spend about 4 µs a
   call resolving one, and caches no closure over one across processes.

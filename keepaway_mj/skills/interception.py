@@ -16,7 +16,7 @@ from keepaway_mj.kernels import kernel
 from keepaway_mj.server import TURN
 from keepaway_mj.skills.motion import (advance, advance_along, ball_after, coast, dash_speed,
                                        free_path, settled)
-from keepaway_mj.skills.movement import _move_choice, move_to
+from keepaway_mj.skills.movement import move_choice, move_to
 
 # The framework's starting values for its search: no interception found yet (more cycles
 # than any horizon), no point kept, and distances larger than any it compares them with.
@@ -154,7 +154,7 @@ def intercept_ball(me, pos, vel, heading, chase, c):
     ux, uy = math.cos(heading), math.sin(heading)
     hopeless = False
     for i in range(n):
-      kind, value = _move_choice(x, y, vx, vy, ux, uy, bx, by, n - i, c)
+      kind, value = move_choice(x, y, vx, vy, ux, uy, bx, by, n - i, c)
       x, y, vx, vy, ux, uy = advance_along(x, y, vx, vy, ux, uy, kind, value, c)
       if kind == TURN and i + 1 < n:
         # A turn costs a cycle of running: stop once even straight full dashes from here

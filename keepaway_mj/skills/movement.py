@@ -90,7 +90,7 @@ def move_to(x, y, vx, vy, heading, tx, ty, intercepting, c, out):
 
 
 @kernel
-def _move_choice(x, y, vx, vy, ux, uy, tx, ty, n, c):
+def move_choice(x, y, vx, vy, ux, uy, tx, ty, n, c):
   """predictCommandToMoveToPos(P, n, intercept_backward_range)'s command for a player at (x, y) moving (vx, vy)
   with its body along the unit vector (ux, uy): (TURN, moment) or (DASH, power), both in
   the action's units.  See `move_command`; vectors, not angles, as the interception search
@@ -135,7 +135,7 @@ def move_command(x, y, vx, vy, heading, tx, ty, n, c, out):
   The framework's move_angle test in that loop never acts (see `framework-skills`: C
   precedence).
   """
-  kind, value = _move_choice(x, y, vx, vy, math.cos(heading), math.sin(heading), tx, ty, n, c)
+  kind, value = move_choice(x, y, vx, vy, math.cos(heading), math.sin(heading), tx, ty, n, c)
   out[0] = kind
   if kind == TURN:
     out[1], out[2] = 0.0, value

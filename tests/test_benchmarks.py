@@ -97,9 +97,10 @@ def test_shipped_pass_evaluator_was_trained_on_the_physics_in_params():
 
 def test_a_change_to_the_physics_is_named(monkeypatch):
   recorded = pass_evaluation.physics()
-  monkeypatch.setattr(params, "BALL", dataclasses.replace(params.BALL, decay=0.95))
+  decay = params.BALL.decay + 0.01
+  monkeypatch.setattr(params, "BALL", dataclasses.replace(params.BALL, decay=decay))
   assert pass_evaluation.physics_changes(recorded) == [
-      f"ball.decay: trained on {recorded['ball']['decay']!r}, now 0.95"]
+      f"ball.decay: trained on {recorded['ball']['decay']!r}, now {decay!r}"]
   assert pass_evaluation.physics_changes(None) and pass_evaluation.physics_changes({})
 
 

@@ -74,6 +74,8 @@ class Constants(NamedTuple):
   lost_confidence: float
   known_confidence: float
   move_angle: float
+  move_turn_limit: int
+  move_brake_turns: int
   intercept_horizon: int
   intercept_line_factor: float
   intercept_backward_range: float
@@ -86,6 +88,17 @@ class Constants(NamedTuple):
   pitch_half_length: float
   pitch_half_width: float
   intercept_settle: float
+  intercept_coast_cycles: int
+  intercept_backward_cycles: int
+  intercept_window: int
+  intercept_keep_distance: float
+  intercept_keep_speed: float
+  intercept_keep_margin: float
+  intercept_safe_margin: float
+  intercept_safe_window: int
+  intercept_switch_cycles: int
+  intercept_forget_cycles: int
+  reach_margin_share: float
   close_intercept_cycles: int
   close_margin_share: float
   close_dash_fraction: float

@@ -3,16 +3,16 @@
 After the framework: a player going for the ball looks at the ball, a keeper getting
 open looks at the region's centre, and a player that has lost the ball aligns its
 neck with its body while the body turns to search.  A keeper with the ball in reach
-sees it anyway (everything within 3 m is sensed), so its neck scans the players
-instead, looking at the one seen longest ago; a 90° cone would otherwise never
-show it the takers behind its back.
+sees it anyway (everything within the visible distance is sensed), so its neck scans
+the players instead, looking at the one seen longest ago; the limited vision's cone
+would otherwise never show it the takers behind its back.
 """
 
 import math
 
 from keepaway_mj.kernels import kernel
-from keepaway_mj.server import wrap_angle
-from keepaway_mj.skills.movement import TURN, turn_effect
+from keepaway_mj.server import TURN, wrap_angle
+from keepaway_mj.skills.motion import turn_effect, turn_moment
 
 
 @kernel
@@ -56,4 +56,4 @@ def align_neck(neck, c, out):
 def search_ball(heading, speed, c, out):
   """Turns the body a quarter circle with the neck aligned: a 90° cone sweeps the field in four."""
   out[0], out[1] = TURN, 0.0
-  out[2] = max(-1.0, min(1.0, 0.5 * math.pi * (1.0 + c.turn_inertia * speed) / c.turn_full))
+  out[2] = turn_moment(0.5 * math.pi, speed, c)

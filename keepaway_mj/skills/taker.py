@@ -1,14 +1,14 @@
 """The takers' strategies, registered in `TAKERS` by name.
 
 "framework-2005" (the default), after the keepaway framework: the taker nearest the
-ball goes to it and, with the ball kickable, holds it with holdBall(0.3) (the ball
-0.595 m from the body).  The second, seeing its teammate nearest the ball of all players
+ball goes to it and, with the ball kickable, holds it with holdBall(taker_hold_ratio) (the
+ball taker_hold_distance from the body).  The second, seeing its teammate nearest the ball of all players
 and within kicking range, only turns its body to the ball; otherwise (a keeper nearer the
 ball included) it goes to the ball too.  A third or later taker marks a
 keeper: it stands between the ball and the keeper it is nearest to.
 
 "paper-2001", the 2001 paper's rule: every taker calls GoToBall and, on reaching the
-ball, holds it (with the same holdBall(0.3) as the framework's takers).
+ball, holds it (with the same holdBall as the framework's takers).
 
 In both, a taker that has lost the ball searches for it (`play` sees to that).  A
 strategy is a numba function with `framework_2005`'s signature.  To add one, register
@@ -56,14 +56,13 @@ def rank_to_ball(pos, me, first, last):
 
 @kernel
 def _hold_or_go(me, pos, vel, facing, conf, heading, keepers, chase, c, out):
-  """Holds a kickable ball away from the keeper nearest it (holdBall(0.3)), or goes to the
-  ball; the skill."""
-  mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
-  bx, by, bvx, bvy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
-  if (bx - mx) ** 2 + (by - my) ** 2 <= c.kickable_radius ** 2:
+  """Holds a kickable ball away from the keeper nearest it (holdBall(taker_hold_ratio)), or
+  goes to the ball; returns the skill."""
+  bx, by = pos[0, 0], pos[0, 1]
+  if (bx - pos[me, 0]) ** 2 + (by - pos[me, 1]) ** 2 <= c.kickable_radius ** 2:
     opp = nearest(pos, bx, by, 1, keepers + 1, -1)
-    hold_ball(mx, my, mvx, mvy, heading, bx, by, bvx, bvy, pos[opp, 0], pos[opp, 1],
-              c.taker_hold_distance, c.taker_hold_ratio, -c.pitch_half_length, c, out, facing[opp])
+    hold_ball(me, pos, vel, heading, opp, facing[opp], c.taker_hold_distance, c.taker_hold_ratio,
+              -c.pitch_half_length, c, out)
     return HOLD
   _go(me, pos, vel, conf, heading, keepers, chase, c, out)
   return GOTOBALL
@@ -72,10 +71,8 @@ def _hold_or_go(me, pos, vel, facing, conf, heading, keepers, chase, c, out):
 @kernel
 def _go(me, pos, vel, conf, heading, keepers, chase, c, out):
   """GoToBall for taker object `me`, whose opponents are the keepers (objects 1..keepers)."""
-  mx, my = pos[me, 0], pos[me, 1]
-  go_to_ball(mx, my, vel[me, 0], vel[me, 1], heading, pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1],
-             TAKERS_FORWARD, nearest_known_distance(pos, conf, mx, my, 1, keepers + 1, c), chase, c,
-             out)
+  opp_distance = nearest_known_distance(pos, conf, pos[me, 0], pos[me, 1], 1, keepers + 1, c)
+  go_to_ball(me, pos, vel, heading, TAKERS_FORWARD, opp_distance, chase, c, out)
 
 
 @TAKERS.add("paper-2001", label="every taker goes to the ball (2001 paper)")
@@ -132,7 +129,7 @@ def play(strategy, me, pos, vel, facing, conf, heading, neck, keepers, chase, c,
   """Taker `me`'s command by strategy number `strategy`, which plays only while the
   taker believes it knows where the ball is; else it searches for the ball.  `conf` holds
   the taker's confidence in every object, `chase` its interception memory
-  (`gotoball.intercept_ball`).
+  (`interception.intercept_ball`).
 
   A branch per strategy, not a function argument: numba would spend about 4 µs a
   call resolving one, and caches no closure over one across processes.

@@ -18,6 +18,7 @@ import time
 from keepaway_mj import cli
 from keepaway_mj.configs import flag_type
 from keepaway_mj.experiments import learning
+from keepaway_mj.records import curve
 
 CLOCKS = {"wall": time.perf_counter, "process": time.process_time}
 
@@ -49,7 +50,7 @@ def main(argv=None):
       start = clock()
       result = learning.run(config, f"{out}/{repeat}")
       wall = clock() - start
-      best = max(best, result["sim_hours"] * learning.CYCLES_PER_HOUR / wall)
+      best = max(best, result["sim_hours"] * curve.CYCLES_PER_HOUR / wall)
   print(f"learner={config.learner} tilings={config.tilings}: {best:.0f} cycles/s, "
         f"{best / 10:.0f}x real time; 15 simulated hours take {15 * 36000 / best:.0f} s")
 

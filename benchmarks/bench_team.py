@@ -12,11 +12,11 @@ import argparse
 import time
 
 import keepaway_mj  # noqa: F401  (headless MUJOCO_GL)
-from keepaway_mj import params, seeding, tasks
+from keepaway_mj import params, seeding
 from keepaway_mj.configs import flag_type
 from keepaway_mj.decisions import policies
-from keepaway_mj.decisions.policy_space import Team
-from keepaway_mj.experiments.runner import Runner
+from keepaway_mj.play.game import Game
+from keepaway_mj.play.runner import Runner
 from keepaway_mj.tasks.vision import VISIONS
 
 
@@ -68,10 +68,10 @@ def main():
   p.add_argument("--cycles", type=flag_type(int), default=30000)
   p.add_argument("--repeats", type=flag_type(int), default=3)
   args = p.parse_args()
-  env = tasks.load(vision=args.vision, seed=0)
-  team = Team(env.task.keepers, env.task.takers, env.task.config["region"],
-              policies.make(args.policy, env.task.keepers, env.task.takers,
-                            seed=seeding.derive(0, "policy")))
+  game = Game(vision=args.vision)
+  env = game.task(0)
+  team = game.team(policies.make(args.policy, game.keepers, game.takers,
+                                 seed=seeding.derive(0, "policy")))
   runner_rate(env, team, 500)            # compile the numba kernels outside the timing
   rate = max(runner_rate(env, team, args.cycles) for _ in range(args.repeats))
   act, task, physics = breakdown(env, team, args.cycles)

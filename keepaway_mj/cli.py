@@ -31,12 +31,14 @@ from tqdm import tqdm
 from keepaway_mj import atomic, kernels
 from keepaway_mj.configs import option
 from keepaway_mj.decisions.policies import POLICIES
-from keepaway_mj.experiments import benchmarks, conformance, demo, figure7, learning, replay, runs
+from keepaway_mj.experiments import benchmarks, conformance, demo, figure7, greedy, learning, replay
 from keepaway_mj.experiments import sweep
+from keepaway_mj.experiments.sweep import grid, report
 from keepaway_mj.experiments import policy_evaluation as pe
 from keepaway_mj.learning import LEARNERS
 from keepaway_mj.learning import OPTIONS as LEARNER_OPTIONS
 from keepaway_mj.learning import defaults as learner_defaults
+from keepaway_mj.records import runs
 from keepaway_mj.registry import Registry
 
 # The subcommands: each is a function of one config, whose fields are its flags.
@@ -151,11 +153,11 @@ def run_figure7(config: figure7.Figure7Config) -> None:
 
 @EXPERIMENTS.add("sweep", label="learning runs over a grid of learn settings x seeds")
 def run_sweep(config: sweep.SweepConfig) -> None:
-  runs = len(sweep.grid_settings(config.grid)) * config.seeds
+  runs = len(grid.settings(config.grid)) * config.seeds
   with HoursBar(config.hours * runs, 1, desc=f"learning ({runs} runs)") as bar, \
       _resumable(config):
     result = sweep.run(config, progress=bar)
-  print(sweep.table(result))
+  print(report.table(result))
   print(f"wrote {config.out}/summary.md, summary.csv, seeds.csv, curves.png and sweep.json")
 
 
@@ -213,13 +215,13 @@ def run_learn(command: LearnCommand) -> None:
 
 
 @EXPERIMENTS.add("evaluate", label="greedy play of a saved policy")
-def run_evaluate(config: learning.EvaluateConfig) -> None:
+def run_evaluate(config: greedy.EvaluateConfig) -> None:
   with rerun_recording(config.rerun, f"evaluate-{config.seed}") as rec, \
       Bar(total=config.episodes, unit="episode") as bar:
     views = learning.rerun_views(rec, learning.config_from_checkpoint(learning.load_checkpoint(
         f"{config.checkpoint}/checkpoint.npz")), config.rerun_every, curve=False) if rec else []
-    result = learning.evaluate(config.checkpoint, config.episodes, config.seed, config.out, bar,
-                               recorders=views)
+    result = greedy.evaluate(config.checkpoint, config.episodes, config.seed, config.out, bar,
+                             recorders=views)
   print(f"greedy: {result['mean_s']:.2f} ± {result['ci95_s']:.2f} s over {result['episodes']} "
         f"episodes ({result['hold_fraction']:.0%} hold); wrote {config.out}/summary.json")
 

@@ -10,8 +10,9 @@ import dataclasses
 import math
 import numbers
 
-from keepaway_mj import tasks
 from keepaway_mj.decisions.policies import POLICIES
+from keepaway_mj.play.game import Game
+from keepaway_mj.records import paths
 from keepaway_mj.skills import taker
 from keepaway_mj.tasks.vision import VISIONS
 
@@ -61,9 +62,8 @@ class Config:
         raise ValueError(f"{f.name} must be a {bound} {'integer' if f.type is int else 'number'}, "
                          f"got {value!r}")
       if meta.get("path") and value is not None:
-        from keepaway_mj.experiments import runs
         flag = "--" + f.name.replace("_", "-")
-        (runs.check_folder if meta["path"] == "folder" else runs.check_file)(value, flag)
+        (paths.check_folder if meta["path"] == "folder" else paths.check_file)(value, flag)
 
 
 def _within(value, integer: bool, strict: bool) -> bool:
@@ -76,23 +76,20 @@ def _within(value, integer: bool, strict: bool) -> bool:
 
 @dataclasses.dataclass(frozen=True)
 class TaskConfig(Config):
-  """The run's seed and the task settings an experiment may change (defaults: the task's)."""
+  """The run's seed and the game's settings an experiment may change (defaults: `Game`'s)."""
 
   seed: int = seed_option()
-  vision: str = option(tasks.DEFAULTS["vision"], "what the players see", choices=tuple(VISIONS))
-  keepers: int = option(tasks.DEFAULTS["keepers"], "keepers (the forwards)")
-  takers: int = option(tasks.DEFAULTS["takers"], "takers (the defenders)")
-  region: float = option(tasks.DEFAULTS["region"], "side of the square region, m")
-  takers_strategy: str = option(taker.DEFAULT, "how the takers play", choices=taker.TAKERS)
+  vision: str = option(Game.vision, "what the players see", choices=tuple(VISIONS))
+  keepers: int = option(Game.keepers, "keepers (the forwards)")
+  takers: int = option(Game.takers, "takers (the defenders)")
+  region: float = option(Game.region, "side of the square region, m")
+  takers_strategy: str = option(Game.takers_strategy, "how the takers play",
+                                choices=taker.TAKERS)
 
-  def task(self) -> dict:
-    """The overrides of `tasks.load` (the seed apart)."""
-    return dict(keepers=self.keepers, takers=self.takers, region=self.region, vision=self.vision)
-
-  def team(self, policy):
-    """Both sides for this config: the keepers with `policy`, the takers with their strategy."""
-    from keepaway_mj.decisions.policy_space import Team
-    return Team(self.keepers, self.takers, self.region, policy, self.takers_strategy)
+  def game(self) -> Game:
+    """The game this config plays (noise on, no time limit: the task's own)."""
+    return Game(keepers=self.keepers, takers=self.takers, region=self.region, vision=self.vision,
+                takers_strategy=self.takers_strategy)
 
 
 def flag_type(kind: type, positive: bool = True):

@@ -14,7 +14,8 @@ import argparse
 import math
 import pathlib
 
-from keepaway_mj.experiments import learning, reference, statistics
+from keepaway_mj.experiments import reference, statistics
+from keepaway_mj.records import curve, kwy
 
 
 def runs(folders, kwys) -> list:
@@ -25,9 +26,9 @@ def runs(folders, kwys) -> list:
     if not curves:
       raise SystemExit(f"no curve.csv under {folder}")
     for path in curves:
-      rows = learning.read_curve(path)
+      rows = curve.read(path)
       found.append(([r[2] for r in rows], [r[3] for r in rows]))
-  found += [reference.read_kwy(k) for k in kwys]
+  found += [kwy.read(k) for k in kwys]
   return found
 
 

@@ -11,12 +11,13 @@ set beside ours.
 
 import argparse
 
-from keepaway_mj.experiments import benchmarks, reference, statistics
+from keepaway_mj.experiments import benchmarks, statistics
+from keepaway_mj.records import kwy
 
 
 def summary(path) -> dict:
   """`benchmarks.describe` of the episode log at `path`, as benchmarks.json has it."""
-  durations, reasons = reference.read_kwy(path)
+  durations, reasons = kwy.read(path)
   if not durations:
     raise ValueError(f"{path} holds no episodes")
   return benchmarks.describe(durations, reasons)

@@ -10,6 +10,7 @@ import pytest
 from keepaway_mj.decisions.pass_evaluation import PassEvaluator
 from keepaway_mj.decisions.policies import POLICIES
 from keepaway_mj.experiments import benchmarks
+from keepaway_mj.play.game import Game
 
 
 @pytest.fixture(scope="module")
@@ -34,7 +35,7 @@ def test_always_hold_never_live_locks_with_full_vision():
   """With exact vision the ±45° HoldBall live-locked until the takers believed a ball the holder
   can kick at rest ("opp has it"): 34 of 40 episodes then reached a 60 s cap.  Now every one of
   100 episodes (seed 1) ends taken or out, the longest after 64 cycles, 2.90 s on average."""
-  ends = benchmarks.evaluate("hold", 100, 1, vision="full", time_limit=60)
+  ends = benchmarks.evaluate("hold", 100, 1, Game(vision="full", time_limit=60))
   assert all(e.reason in ("taken", "out") for e in ends)
   assert max(e.end_cycle - e.start_cycle for e in ends) < 200
   assert 2.5 < benchmarks.summarize(ends)["mean_s"] < 5.0

@@ -16,7 +16,7 @@ import pytest
 from keepaway_mj import params, tasks
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policy_space import Team
-from keepaway_mj.experiments.runner import Recorder, Runner
+from keepaway_mj.play.runner import Recorder, Runner
 
 BALL, PLAYER = params.BALL, params.PLAYER
 

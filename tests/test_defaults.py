@@ -1,14 +1,20 @@
-"""The API, the command line and the speed benchmark build the same learner for the same flags."""
+"""The API, the command line and the speed benchmark build the same learner for the same flags;
+the task, the configs and the adapters play the same game by default."""
 
+import dataclasses
 import importlib.util
+import inspect
 import pathlib
 
 import pytest
 
-from keepaway_mj import cli
+from keepaway_mj import cli, tasks
+from keepaway_mj.adapters.gym_env import KeepawayEnv
+from keepaway_mj.configs import TaskConfig
 from keepaway_mj.experiments import learning
 from keepaway_mj.learning.q_learning import QLearner
 from keepaway_mj.learning.sarsa import SarsaLearner
+from keepaway_mj.play.game import Game
 
 BENCH = pathlib.Path(__file__).parent.parent / "benchmarks" / "bench_learning.py"
 # The papers' values: the 2005 framework's Sarsa, and the 2001 paper's Q-learning (README).
@@ -48,3 +54,25 @@ def test_api_cli_and_benchmark_build_the_same_learner(name, flags):
 def test_a_setting_the_learner_does_not_take_is_an_error():
   with pytest.raises(ValueError, match="lam"):
     learning.LearnConfig(learner="q", lam=0.5).check()
+
+
+def constructor_defaults(cls) -> dict:
+  return {name: p.default for name, p in inspect.signature(cls).parameters.items()
+          if p.default is not inspect.Parameter.empty}
+
+
+def test_the_configs_and_the_adapters_default_to_the_game():
+  game = {f.name: f.default for f in dataclasses.fields(Game)}
+  assert Game().settings() == {k: v for k, v in tasks.DEFAULTS.items() if k != "seed"}
+  config = {f.name: f.default for f in dataclasses.fields(TaskConfig) if f.name in game}
+  adapters = [KeepawayEnv]
+  try:
+    from keepaway_mj.adapters.pettingzoo_env import KeepawayParallelEnv
+    adapters.append(KeepawayParallelEnv)
+  except ImportError:       # the optional extra
+    pass
+  for defaults in [config] + [constructor_defaults(cls) for cls in adapters]:
+    shared = {k: v for k, v in defaults.items() if k in game}
+    assert shared == {k: game[k] for k in shared}
+  assert set(constructor_defaults(KeepawayEnv)) >= set(game)      # every setting of the game
+  assert KeepawayEnv().game == Game()

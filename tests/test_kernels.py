@@ -91,8 +91,9 @@ def chase_only(me, pos, vel, facing, conf, heading, neck, keepers, speed, chase,
 PLAY = """
 import sys
 from keepaway_mj.experiments import benchmarks
+from keepaway_mj.play.game import Game
 for strategy in sys.argv[1:]:
-  print(strategy, sum(e.cycles for e in benchmarks.evaluate("hand", 3, 5, takers_strategy=strategy)))
+  print(strategy, sum(e.cycles for e in benchmarks.evaluate("hand", 3, 5, Game(takers_strategy=strategy))))
 """
 
 
@@ -119,9 +120,10 @@ def test_a_taker_strategy_registered_as_documented_plays_its_own_game(tmp_path):
 GAME = """
 import sys
 from keepaway_mj.experiments import benchmarks
+from keepaway_mj.play.game import Game
 for game in sys.argv[1:]:
   keepers, takers = map(int, game.split("v"))
-  benchmarks.evaluate("hand", 2, 0, keepers=keepers, takers=takers)
+  benchmarks.evaluate("hand", 2, 0, Game(keepers=keepers, takers=takers))
 """
 
 

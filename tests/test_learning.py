@@ -7,10 +7,13 @@ import sys
 import numpy as np
 import pytest
 
-from keepaway_mj.experiments import learning
+from keepaway_mj.decisions import policies
+from keepaway_mj.experiments import greedy, learning
 from keepaway_mj.learning import tilings
 from keepaway_mj.learning.q_learning import QLearner
 from keepaway_mj.learning.sarsa import SarsaLearner
+from keepaway_mj.play.runner import Runner
+from keepaway_mj.records import checkpoint, curve
 from keepaway_mj.tilecoding import Group, TileCoder
 
 GAMMA, ALPHA = 0.9, 0.5
@@ -136,7 +139,7 @@ def test_a_seeded_short_run_improves_and_beats_hand_coded(tmp_path):
   from keepaway_mj.experiments import benchmarks
   config = learning.LearnConfig(hours=6.0, alpha=0.25, seed=0, window=400)
   result = learning.run(config, tmp_path)
-  rows = learning.read_curve(tmp_path / "curve.csv")
+  rows = curve.read(tmp_path / "curve.csv")
   durations = np.array([r[2] for r in rows])
   assert result["episodes"] == len(rows) > 1200
   assert durations[-400:].mean() > durations[:400].mean() + 2.0
@@ -159,7 +162,7 @@ def test_a_run_writes_all_its_outputs(small_run):
   for key in ("sim_hours", "wall_s", "episodes", "final_mean_s"):
     assert key in summary
   assert summary["sim_hours"] == pytest.approx(0.08, abs=0.01)
-  rows = learning.read_curve(out / "curve.csv")
+  rows = curve.read(out / "curve.csv")
   assert len(rows) == summary["episodes"]
   assert [r[0] for r in rows] == list(range(len(rows)))
 
@@ -175,6 +178,21 @@ def test_checkpoint_round_trip_reproduces_the_weights(small_run, tmp_path):
     assert "weights" in data.files
 
 
+def test_the_task_state_a_checkpoint_keeps_replays_the_next_episode(small_run):
+  """A task given another's `state()` plays its next episode exactly as that one does."""
+  out, config, _ = small_run
+  game = config.game()
+  played = game.task(config.seed)
+  played.task.load_state(checkpoint.task_state(learning.load_checkpoint(out / "checkpoint.npz")))
+  fresh = game.task(seed=99)
+  fresh.task.load_state(played.task.state())
+  runs = [Runner(env, game.team(policies.make("hand", 3, 2, seed=1))).run(2)
+          for env in (played, fresh)]
+  assert runs[0] == runs[1]
+  with pytest.raises(ValueError, match="players"):
+    game.task().task.load_state({**played.task.state(), "headings": np.zeros(7)})
+
+
 @pytest.mark.parametrize("damage", ["truncate", "garbage", "missing"])
 def test_a_corrupt_checkpoint_is_a_clear_error(small_run, tmp_path, damage):
   out, _, _ = small_run
@@ -187,7 +205,7 @@ def test_a_corrupt_checkpoint_is_a_clear_error(small_run, tmp_path, damage):
   with pytest.raises(ValueError, match="corrupt|truncated|no checkpoint"):
     learning.load_checkpoint(bad)
   with pytest.raises(ValueError):
-    learning.evaluate(tmp_path, 1, 0)
+    greedy.evaluate(tmp_path, 1, 0)
 
 
 def test_resuming_gives_the_identical_curve(tmp_path):
@@ -195,7 +213,7 @@ def test_resuming_gives_the_identical_curve(tmp_path):
   learning.run(config, tmp_path / "b")
   with pytest.raises(KeyboardInterrupt):
     learning.run(config, tmp_path / "a", interrupt_after=37, checkpoint_every_episodes=10)
-  interrupted = learning.read_curve(tmp_path / "a" / "curve.csv")
+  interrupted = curve.read(tmp_path / "a" / "curve.csv")
   assert len(interrupted) == 30                     # the last checkpoint before the interrupt
   learning.run(None, tmp_path / "a", resume=True)
   assert (tmp_path / "a" / "curve.csv").read_text() == (tmp_path / "b" / "curve.csv").read_text()
@@ -212,12 +230,12 @@ def test_a_finished_run_is_not_overwritten(small_run):
 
 def test_greedy_evaluation(small_run, tmp_path):
   out, _, _ = small_run
-  result = learning.evaluate(out, 20, seed=1, out=tmp_path)
+  result = greedy.evaluate(out, 20, seed=1, out=tmp_path)
   summary = json.loads((tmp_path / "summary.json").read_text())
   assert summary["episodes"] == 20 and len(summary["durations_s"]) == 20
   assert {"mean_s", "ci95_s", "durations_s"} <= set(summary)
   assert result == summary
-  again = learning.evaluate(out, 20, seed=1)
+  again = greedy.evaluate(out, 20, seed=1)
   assert again["durations_s"] == summary["durations_s"]
 
 
@@ -282,7 +300,7 @@ def test_compile_time_is_reported_apart_from_play(tmp_path, monkeypatch):
   2 s held in its lock during the first episode, as a cold compile is) goes to compile_s."""
   import time
   from keepaway_mj import kernels
-  from keepaway_mj.experiments.runner import Runner
+  from keepaway_mj.play.runner import Runner
   play_episode, seen = Runner.run_episode, []
 
   def compiling_first(self):
@@ -295,7 +313,7 @@ def test_compile_time_is_reported_apart_from_play(tmp_path, monkeypatch):
   monkeypatch.setattr(Runner, "run_episode", compiling_first)
   result = learning.run(learning.LearnConfig(hours=0.02, seed=1), tmp_path)
   assert result["compile_s"] >= 2.0
-  cycles = round(result["sim_hours"] * learning.CYCLES_PER_HOUR)
+  cycles = round(result["sim_hours"] * curve.CYCLES_PER_HOUR)
   assert result["cycles_per_s"] == pytest.approx(cycles / (result["wall_s"] - result["compile_s"]),
                                                  rel=0.05)
   assert result["real_time_factor"] == round(result["cycles_per_s"] / 10)

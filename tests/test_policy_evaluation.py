@@ -10,8 +10,8 @@ from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.decisions.state_variables import state_variables
 from keepaway_mj.experiments import policy_evaluation as pe
-from keepaway_mj.experiments.recorders import Durations
-from keepaway_mj.experiments.runner import Recorder, Runner
+from keepaway_mj.play.recorders import Durations
+from keepaway_mj.play.runner import Recorder, Runner
 from keepaway_mj.learning.value import ValueFunction
 from keepaway_mj.tilecoding import Group, TileCoder
 

@@ -7,7 +7,7 @@ from keepaway_mj import params, tasks
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policies import DecisionPolicy
 from keepaway_mj.decisions.policy_space import Team
-from keepaway_mj.experiments.runner import Recorder, Runner
+from keepaway_mj.play.runner import Recorder, Runner
 from keepaway_mj.skills import GETOPEN, GOTOBALL
 
 

@@ -8,6 +8,7 @@ import sys
 import pytest
 
 from keepaway_mj.experiments import reference
+from keepaway_mj.records import kwy
 
 SCRIPT = pathlib.Path(__file__).parents[1] / "scripts" / "framework_reference.py"
 
@@ -39,14 +40,14 @@ def test_taken_share_reads_the_same_window():
 def test_read_kwy_takes_the_server_log_and_ours(tmp_path):
   server = tmp_path / "server.kwy"
   server.write_text("# Keepers: 3\n1\t0\t2\t2\to\n2\t2\t28\t26\tt\n")
-  assert reference.read_kwy(server) == ([0.2, 2.6], ["out", "taken"])
+  assert kwy.read(server) == ([0.2, 2.6], ["out", "taken"])
   ours = tmp_path / "ours.kwy"
   ours.write_text("# episode start_cycle end_cycle duration_s end_reason\n0 0 31 3.1 taken\n")
-  assert reference.read_kwy(ours) == ([3.1], ["taken"])
+  assert kwy.read(ours) == ([3.1], ["taken"])
   bad = tmp_path / "bad.kwy"
   bad.write_text("1 0 2 2 x\n")
   with pytest.raises(ValueError, match="bad.kwy:1 is not a .kwy episode line"):
-    reference.read_kwy(bad)
+    kwy.read(bad)
 
 
 BAD_LOGS = {

@@ -4,6 +4,7 @@ import pytest
 import rerun.chunk as chunk
 
 from keepaway_mj.experiments import benchmarks, replay
+from keepaway_mj.play.game import Game
 
 
 def rows_by_entity(path):
@@ -16,7 +17,7 @@ def rows_by_entity(path):
 def test_recording_has_the_field_players_ball_and_decisions(tmp_path):
   path = replay.record(replay.ReplayConfig(policy="hand", episodes=2, seed=4, rerun=str(tmp_path / "r.rrd"),
                                             vision="limited"))
-  cycles = sum(e.cycles for e in benchmarks.evaluate("hand", 2, seed=4, vision="limited"))
+  cycles = sum(e.cycles for e in benchmarks.evaluate("hand", 2, seed=4, game=Game(vision="limited")))
   rows = rows_by_entity(path)
   for entity in ("/field/ball", "/field/keepers", "/field/takers", "/field/headings",
                  "/field/gaze", "/field/view_cones"):

@@ -23,7 +23,8 @@ import numpy as np
 import pytest
 
 from keepaway_mj import atomic, cli
-from keepaway_mj.experiments import learning
+from keepaway_mj.experiments import greedy, learning
+from keepaway_mj.records import curve
 from keepaway_mj.experiments import policy_evaluation as pe
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -160,7 +161,7 @@ def test_a_signal_checkpoints_and_says_how_to_resume(tmp_path, signum):
   assert f"--resume {out}" in last and signal.Signals(signum).name in last, stderr
   saved = learning.load_checkpoint(out / "checkpoint.npz")     # written on the signal, not at 2 min
   episodes = int(saved["episodes"])
-  assert episodes >= 1 and len(learning.read_curve(out / "curve.csv")) == episodes
+  assert episodes >= 1 and len(curve.read(out / "curve.csv")) == episodes
   with pytest.raises(KeyboardInterrupt):       # it resumes
     learning.run(None, out, resume=True, interrupt_after=1)
 
@@ -192,7 +193,7 @@ def test_a_full_disk_on_resume_is_one_clear_line_and_keeps_the_last_checkpoint(
   assert not list(folder.glob(f".*{atomic.TMP_SUFFIX}"))
   monkeypatch.undo()
   assert learning.run(None, folder, resume=True)["episodes"] == \
-      len(learning.read_curve(reference / "curve.csv"))
+      len(curve.read(reference / "curve.csv"))
 
 
 def test_a_full_disk_at_a_runs_start_is_one_clear_line(tmp_path, monkeypatch, capsys):
@@ -243,7 +244,8 @@ def test_a_second_run_into_the_same_folder_refuses(tmp_path):
 
 
 def test_figure7_refuses_a_folder_in_use(tmp_path):
-  from keepaway_mj.experiments import figure7, runs
+  from keepaway_mj.experiments import figure7
+  from keepaway_mj.records import runs
   with runs.locked(tmp_path):          # another process's lock, as far as flock can tell
     with pytest.raises(ValueError, match="in use by another run"):
       figure7.run(figure7.Figure7Config(hours=0.01, bench_episodes=5, out=str(tmp_path)))
@@ -290,7 +292,7 @@ def test_a_missing_curve_is_a_clear_error_and_a_missing_summary_is_rewritten(ref
   (mine / "summary.json").unlink()
   result = learning.run(None, mine, resume=True)       # killed after the last checkpoint
   assert json.loads((mine / "summary.json").read_text()) == result
-  assert result["episodes"] == len(learning.read_curve(reference / "curve.csv"))
+  assert result["episodes"] == len(curve.read(reference / "curve.csv"))
   (mine / "curve.csv").unlink()
   with pytest.raises(ValueError, match="curve.csv is missing"):
     learning.run(None, mine, resume=True)
@@ -332,7 +334,7 @@ def test_a_damaged_checkpoint_is_a_clear_error(reference, tmp_path, damage):
   with pytest.raises(ValueError, match="checkpoint|run config"):
     learning.run(None, folder, resume=True)
   with pytest.raises(ValueError, match="checkpoint|run config"):
-    learning.evaluate(folder, 1, 0)
+    greedy.evaluate(folder, 1, 0)
 
 
 def test_non_finite_weights_are_named_as_such(reference, tmp_path):
@@ -341,7 +343,7 @@ def test_non_finite_weights_are_named_as_such(reference, tmp_path):
   with pytest.raises(ValueError, match=re.escape(message)):
     learning.run(None, folder, resume=True)
   with pytest.raises(ValueError, match=re.escape(message)):
-    learning.evaluate(folder, 1, 0)
+    greedy.evaluate(folder, 1, 0)
 
 
 def test_an_older_checkpoint_is_evaluated_but_not_resumed(reference, tmp_path):
@@ -351,7 +353,7 @@ def test_an_older_checkpoint_is_evaluated_but_not_resumed(reference, tmp_path):
     arrays["version"] = np.array(2)
 
   folder = damaged(reference, tmp_path / "run", version_2)
-  assert learning.evaluate(folder, 2, 0)["episodes"] == 2
+  assert greedy.evaluate(folder, 2, 0)["episodes"] == 2
   with pytest.raises(ValueError, match="older keepaway-mj.*not resumed"):
     learning.run(None, folder, resume=True)
 

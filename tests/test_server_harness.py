@@ -13,7 +13,7 @@ import sys
 
 import pytest
 
-from keepaway_mj.experiments import reference
+from keepaway_mj.records import kwy
 
 pytestmark = pytest.mark.server
 
@@ -38,7 +38,7 @@ def test_kwy_parses_and_is_always_hold(hold_game):
   """The .kwy reads with the project's reader, holds exactly 20 episodes, and their mean lies
   in a broad range around the server's Always Hold (2.89 s over 2,000 episodes)."""
   out, run = hold_game
-  durations, reasons = reference.read_kwy(out / "keepaway.kwy")
+  durations, reasons = kwy.read(out / "keepaway.kwy")
   assert len(durations) == 20
   assert set(reasons) <= {"taken", "out"}
   mean = sum(durations) / len(durations)

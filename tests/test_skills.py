@@ -14,7 +14,7 @@ from conftest import DASH, KICK, TURN, command, idle, place
 from keepaway_mj import constants, params, tasks
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policy_space import Team
-from keepaway_mj.experiments.runner import Recorder, Runner
+from keepaway_mj.play.runner import Recorder, Runner
 from keepaway_mj.skills import FACE_BALL, GOTOBALL, HOLD, taker
 from keepaway_mj.skills.getopen import congestion, get_open, get_open_command, pass_blocked
 from keepaway_mj.skills.gotoball import (KEEPERS_FORWARD, TAKERS_FORWARD, ball_after, go_to_ball,

@@ -9,7 +9,7 @@ from keepaway_mj import tasks
 from keepaway_mj.decisions import state_variables
 from keepaway_mj.decisions.policies import DecisionPolicy
 from keepaway_mj.decisions.policy_space import Team
-from keepaway_mj.experiments.runner import Recorder, Runner
+from keepaway_mj.play.runner import Recorder, Runner
 
 
 def test_3v2_by_hand():

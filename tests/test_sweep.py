@@ -18,6 +18,8 @@ import pytest
 
 from keepaway_mj import seeding
 from keepaway_mj.experiments import engines, learning, statistics, sweep
+from keepaway_mj.experiments.sweep import grid, jobs, report
+from keepaway_mj.records import curve
 
 SMALL = dict(grid=("alpha=0.125,0.25",), seeds=2, hours=0.03, bench_episodes=20,
              greedy_episodes=10)
@@ -81,13 +83,13 @@ def test_band_is_the_pointwise_t_interval_and_nan_where_a_run_has_none():
 
 
 def test_a_grid_is_every_combination_named_from_its_values():
-  settings = sweep.grid_settings(["alpha=0.125,0.25", "learner=q,sarsa", "memory=4096"])
+  settings = grid.settings(["alpha=0.125,0.25", "learner=q,sarsa", "memory=4096"])
   assert list(settings) == ["alpha_0.125-learner_q-memory_4096", "alpha_0.125-learner_sarsa-memory_4096",
                             "alpha_0.25-learner_q-memory_4096", "alpha_0.25-learner_sarsa-memory_4096"]
   assert settings["alpha_0.25-learner_sarsa-memory_4096"] == {"alpha": 0.25, "learner": "sarsa",
                                                               "memory": 4096}
-  assert sweep.grid_settings([]) == {"base": {}}
-  games = sweep.grid_settings(["keepers+takers+region=4+3+25,5+4+30", "learner=q"])
+  assert grid.settings([]) == {"base": {}}
+  games = grid.settings(["keepers+takers+region=4+3+25,5+4+30", "learner=q"])
   assert games == {"keepers_4-takers_3-region_25-learner_q": dict(keepers=4, takers=3, region=25.0,
                                                                   learner="q"),
                    "keepers_5-takers_4-region_30-learner_q": dict(keepers=5, takers=4, region=30.0,
@@ -102,14 +104,14 @@ def test_a_grid_is_every_combination_named_from_its_values():
     (["keepers+keepers=4+4"], "twice")])
 def test_a_bad_grid_is_a_clear_error(items, word):
   with pytest.raises(ValueError, match=word):
-    sweep.grid_settings(items)
+    grid.settings(items)
 
 
 def test_the_command_line_repeats_grid_and_takes_the_configs_defaults():
   from keepaway_mj import cli
   _, config = cli.parse(["sweep", "--grid", "alpha=0.125,0.25", "--grid", "learner=q,sarsa"])
   assert config.grid == ("alpha=0.125,0.25", "learner=q,sarsa")
-  assert len(sweep.grid_settings(config.grid)) == 4
+  assert len(grid.settings(config.grid)) == 4
   _, config = cli.parse(["sweep"])
   assert config == sweep.SweepConfig() and config.grid == () and config.engine == "local"
   name, config = cli.parse([])
@@ -188,7 +190,7 @@ def test_the_text_tables_stay_aligned_with_long_setting_names(small):
   long = {**result, "summary": [dict(r, setting=r["setting"] + "-tilings_2005-lam_0.9-epsilon_0.05")
                                 for r in result["summary"]],
           "seeds": [dict(r, setting=r["setting"] * 3) for r in result["seeds"]]}
-  for text in (sweep.table(long).splitlines()[:-1], sweep.seeds_table(long).splitlines()):
+  for text in (report.table(long).splitlines()[:-1], report.seeds_table(long).splitlines()):
     # Cells are padded to their column's width: only one too wide makes its line longer.
     assert len({len(line) for line in text}) == 1, "\n".join(text)
 
@@ -210,10 +212,10 @@ def test_a_rerun_skips_every_finished_run(small):
 def test_an_interrupted_sweep_resumes_to_the_same_curves_on_one_worker(small, tmp_path):
   config, _, _ = small
   resumed = sweep.SweepConfig(**SMALL, out=str(tmp_path), workers=1)
-  job = sweep.plan(resumed, sweep.grid_settings(resumed.grid))["alpha_0.25/seed_1"]
+  job = jobs.plan(resumed, grid.settings(resumed.grid))["alpha_0.25/seed_1"]
   with pytest.raises(KeyboardInterrupt):
     learning.run(job.config, tmp_path / job.folder, interrupt_after=7, checkpoint_every_episodes=5)
-  assert len(learning.read_curve(tmp_path / job.folder / "curve.csv")) == 5
+  assert len(curve.read(tmp_path / job.folder / "curve.csv")) == 5
   hours = Hours()
   sweep.run(resumed, progress=hours)
   assert curves(tmp_path) == curves(config.out)
@@ -306,7 +308,7 @@ def kill_when_checkpointed(engine, folder):
 def lost_worker_run(tmp_path, engine_name):
   """One longer run whose worker is killed after its first checkpoint, and a reference run."""
   config = learning.LearnConfig(hours=0.4, seed=11, checkpoint_minutes=0.002)
-  job = sweep.LearnJob("run", config, greedy_episodes=5)
+  job = jobs.LearnJob("run", config, greedy_episodes=5)
   engine = engines.ENGINES[engine_name](tmp_path / "sweep", 1)
   killer = kill_when_checkpointed(engine, tmp_path / "sweep" / "run")
   hours = Hours()
@@ -325,10 +327,8 @@ def test_a_local_worker_lost_mid_run_is_retried_from_its_checkpoint(tmp_path):
   lost_worker_run(tmp_path, "local")
 
 
-class Sleeper:
+class Sleeper(engines.Job):
   """A job that plays for `seconds`, its worker's pid in `pid` while it runs (a picklable job)."""
-
-  hours = 0.0
 
   def __init__(self, folder, seconds):
     self.folder, self.seconds = folder, seconds
@@ -400,23 +400,23 @@ def test_a_ray_worker_lost_mid_run_is_retried_from_its_shipped_checkpoint(tmp_pa
 
 def test_each_takers_strategy_gets_its_own_hand_coded_baseline():
   config = sweep.SweepConfig(grid=("takers_strategy=paper-2001,framework-2005",), seeds=1)
-  jobs = sweep.plan(config, sweep.grid_settings(config.grid))
-  bench = {j.folder: dict(j.task)["takers_strategy"] for j in jobs.values()
-           if isinstance(j, sweep.BenchmarkJob)}
+  planned = jobs.plan(config, grid.settings(config.grid))
+  bench = {j.folder: j.game.takers_strategy for j in planned.values()
+           if isinstance(j, jobs.BenchmarkJob)}
   # The default takers keep the folder name sweeps have always used.
   assert bench == {"benchmarks/3v2_20m_full_paper-2001/hand/seed_0": "paper-2001",
                    "benchmarks/3v2_20m_full/hand/seed_0": "framework-2005"}
 
 
 def test_each_kind_of_job_is_rehearsed_once_here_before_any_worker_starts(tmp_path, monkeypatch):
-  """numba's cache is not safe for workers that compile at once (`sweep._rehearse`): every
+  """numba's cache is not safe for workers that compile at once (`jobs.rehearse`): every
   kind of job, a setting or a benchmark policy on a task, plays a moment in the driver first,
   before the engine gets its first job."""
   events = []
   def rehearse(job, folder):
     events.append(("rehearse", job.folder))
 
-  for kind in (sweep.LearnJob, sweep.BenchmarkJob):
+  for kind in (jobs.LearnJob, jobs.BenchmarkJob):
     monkeypatch.setattr(kind, "rehearse", rehearse)
 
   class Engine:
@@ -439,8 +439,8 @@ def test_a_progress_bar_says_so_while_the_rehearsal_compiles(tmp_path, monkeypat
   """The rehearsal can take half a minute on a cold cache with the bar at 0%: the bar says
   why, and the note is gone when the workers start."""
   events = []
-  monkeypatch.setattr(sweep.LearnJob, "rehearse", lambda job, folder: events.append("rehearse"))
-  monkeypatch.setattr(sweep.BenchmarkJob, "rehearse", lambda job, folder: events.append("rehearse"))
+  monkeypatch.setattr(jobs.LearnJob, "rehearse", lambda job, folder: events.append("rehearse"))
+  monkeypatch.setattr(jobs.BenchmarkJob, "rehearse", lambda job, folder: events.append("rehearse"))
 
   class Bar:
     def update(self, hours):
@@ -462,7 +462,7 @@ def test_a_progress_bar_says_so_while_the_rehearsal_compiles(tmp_path, monkeypat
 
 
 def test_rehearsing_plays_a_moment_of_a_run_and_of_a_benchmark():
-  jobs = sweep.plan(sweep.SweepConfig(grid=("alpha=0.125",), seeds=2, hours=15.0),
-                    {"alpha_0.125": {"alpha": 0.125}})
-  kinds = sweep._rehearse(list(jobs.items()))
+  planned = jobs.plan(sweep.SweepConfig(grid=("alpha=0.125",), seeds=2, hours=15.0),
+                      {"alpha_0.125": {"alpha": 0.125}})
+  kinds = jobs.rehearse(list(planned.items()))
   assert len(kinds) == 2                    # the setting (both seeds) and hand-coded's benchmark

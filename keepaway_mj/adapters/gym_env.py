@@ -21,17 +21,16 @@ Rendering: render_mode="rgb_array" gives the field through the overhead camera
 (needs MUJOCO_GL=egl or osmesa; see `keepaway_mj.views.frames`).
 """
 
-import math
+import dataclasses
 import numbers
 
 import gymnasium
 import numpy as np
 
-from keepaway_mj import params, tasks
+from keepaway_mj import params
 from keepaway_mj.decisions import state_variables
-from keepaway_mj.decisions.policy_space import Team
-from keepaway_mj.experiments.runner import Runner
-from keepaway_mj.skills import taker
+from keepaway_mj.play.game import Game
+from keepaway_mj.play.runner import Runner
 from keepaway_mj.views import frames
 
 # Episodes in a row that may end before their first decision (the ball out untouched)
@@ -45,22 +44,23 @@ class KeepawayEnv(gymnasium.Env):
 
   metadata = {"render_modes": ["rgb_array"], "render_fps": frames.FPS}
 
-  def __init__(self, keepers: int = 3, takers: int = 2, region: float = params.COACH.region,
-               vision: str = "full", noise: bool = True, time_limit: float = math.inf,
-               render_mode=None, takers_strategy: str = taker.DEFAULT):
+  def __init__(self, keepers: int = Game.keepers, takers: int = Game.takers,
+               region: float = Game.region, vision: str = Game.vision, noise: bool = Game.noise,
+               time_limit: float = Game.time_limit, render_mode=None,
+               takers_strategy: str = Game.takers_strategy):
     if render_mode is not None and render_mode not in self.metadata["render_modes"]:
       raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, "
                        f"got {render_mode!r} (for a recording of many episodes see `python "
                        "train.py replay`)")
     self.render_mode = render_mode
-    self._env = tasks.load(keepers=keepers, takers=takers, region=region, vision=vision,
-                           noise=noise, time_limit=time_limit, seed=None)
-    config = self._env.task.config            # checked, and in Python types
-    keepers, takers, region = config["keepers"], config["takers"], config["region"]
-    self._config = dict(keepers=keepers, takers=takers, region=region, vision=vision,
-                        noise=config["noise"], time_limit=float(time_limit))
+    game = Game(keepers, takers, region, vision, noise, time_limit, takers_strategy)
+    self._env = game.task()
+    task = self._env.task            # its settings checked, and in Python types
+    keepers, takers, region = task.keepers, task.takers, task.config["region"]
+    self.game = dataclasses.replace(game, keepers=keepers, takers=takers, region=region,
+                                    noise=task.noise, time_limit=float(time_limit))
     self.keepers = keepers
-    self.team = Team(keepers, takers, region, policy=None, takers_strategy=takers_strategy)
+    self.team = self.game.team(policy=None)
     self.runner = Runner(self._env, self.team)
     self.observation_names = tuple(state_variables.names(keepers, takers))
     n = len(self.observation_names)
@@ -91,7 +91,7 @@ class KeepawayEnv(gymnasium.Env):
         raise ValueError(f"seed must be a non-negative integer or None, got {seed!r}")
       # A fresh task, not just a fresh random stream: the coach carries the players'
       # headings over from the last episode, so only a new task repeats an episode.
-      self._env = tasks.load(**self._config, seed=seed)
+      self._env = self.game.task(seed)
       self.runner = Runner(self._env, self.team)
       seed = int(seed)
     super().reset(seed=seed)
@@ -106,7 +106,7 @@ class KeepawayEnv(gymnasium.Env):
       self._game = None
       raise ValueError(
           f"{MAX_EMPTY_EPISODES} episodes in a row ended before any forward's first decision "
-          f"(time_limit={self._config['time_limit']:g} s, region={self._config['region']:g} m): "
+          f"(time_limit={self.game.time_limit:g} s, region={self.game.region:g} m): "
           "no forward can reach the ball; give the episodes more time")
     self._forward, self._cycle, self._obs = forward, cycle, self._observe(state)
     return self._obs, {"forward": forward, "cycles": cycle, "end_reason": ""}

@@ -15,7 +15,6 @@ MUJOCO_GL=egl or osmesa; see `keepaway_mj.views.frames`).
 """
 
 import functools
-import math
 import numbers
 from collections.abc import Mapping
 
@@ -23,7 +22,8 @@ import gymnasium
 import numpy as np
 from pettingzoo import ParallelEnv
 
-from keepaway_mj import params, tasks
+from keepaway_mj import tasks
+from keepaway_mj.play.game import Game
 from keepaway_mj.tasks.keepaway import ACTION_FIELDS
 from keepaway_mj.views import frames
 
@@ -37,17 +37,17 @@ class KeepawayParallelEnv(ParallelEnv):
 
   metadata = {"name": "keepaway_mj_v0", "render_modes": ["rgb_array"], "render_fps": frames.FPS}
 
-  def __init__(self, keepers: int = 3, takers: int = 2, region: float = params.COACH.region,
-               vision: str = "full", noise: bool = True, time_limit: float = math.inf,
-               render_mode=None):
+  def __init__(self, keepers: int = Game.keepers, takers: int = Game.takers,
+               region: float = Game.region, vision: str = Game.vision, noise: bool = Game.noise,
+               time_limit: float = Game.time_limit, render_mode=None):
     if render_mode is not None and render_mode not in self.metadata["render_modes"]:
       raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, "
                        f"got {render_mode!r}")
     self.render_mode = render_mode
     self._camera = frames.FieldCamera()
-    self._config = dict(keepers=keepers, takers=takers, region=region, vision=vision,
-                        noise=noise, time_limit=time_limit)
-    self._env = tasks.load(**self._config, seed=None)
+    # Every player is an agent here: the takers' strategy plays no part.
+    self.game = Game(keepers, takers, region, vision, noise, time_limit)
+    self._env = self.game.task()
     self.possible_agents = [f"keeper_{i}" for i in range(keepers)] + [
         f"taker_{j}" for j in range(takers)]
     self.agents = []
@@ -76,7 +76,7 @@ class KeepawayParallelEnv(ParallelEnv):
     if seed is not None:
       # A fresh task, not just a fresh random stream: the coach carries the players'
       # headings over from the last episode, so only a new task repeats an episode.
-      self._env = tasks.load(**self._config, seed=seed)
+      self._env = self.game.task(seed)
     self.agents = list(self.possible_agents)
     step = self._env.reset()
     return self._observations(step.observation), {a: {} for a in self.agents}

@@ -10,14 +10,13 @@ import pathlib
 
 import numpy as np
 
-from keepaway_mj import atomic, seeding, tasks
+from keepaway_mj import atomic, seeding
 from keepaway_mj.configs import TaskConfig, option
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policies import POLICIES
-from keepaway_mj.decisions.policy_space import Team
-from keepaway_mj.experiments.recorders import Durations, KwyLog
-from keepaway_mj.experiments.runner import Runner
-from keepaway_mj.skills import taker
+from keepaway_mj.play.game import Game
+from keepaway_mj.play.recorders import Durations, KwyLog
+from keepaway_mj.play.runner import Runner
 
 # Figure 8 gives no bins; ours are 1 s wide up to 30 s, the same for every panel.
 BINS_S = np.arange(0.0, 31.0, 1.0)
@@ -48,14 +47,12 @@ def describe(durations_s, reasons) -> dict:
           "durations_s": [round(float(x), 1) for x in d]}
 
 
-def evaluate(policy: str, episodes: int, seed: int, progress=None, recorders=(),
-             takers_strategy: str = taker.DEFAULT, **task):
-  """Plays `episodes` episodes of one benchmark policy; returns their `EpisodeEnd`s."""
-  env = tasks.load(seed=seed, **task)
-  t = env.task
-  team = Team(t.keepers, t.takers, t.config["region"],
-              policies.make(policy, t.keepers, t.takers, seed=seeding.derive(seed, "policy")),
-              takers_strategy)
+def evaluate(policy: str, episodes: int, seed: int, game: Game = Game(), progress=None,
+             recorders=()):
+  """Plays `episodes` episodes of one benchmark policy in `game`; returns their `EpisodeEnd`s."""
+  env = game.task(seed)
+  team = game.team(policies.make(policy, game.keepers, game.takers,
+                                 seed=seeding.derive(seed, "policy")))
   durations = Durations()
   Runner(env, team, [durations, *recorders]).run(episodes, progress)
   return durations.ends
@@ -97,17 +94,17 @@ def table(results: dict) -> str:
 def run(config: BenchmarksConfig, progress=None) -> dict:
   """Evaluates each policy and writes the results folder `config.out`; returns the results."""
   config.check()
-  out, task = pathlib.Path(config.out), config.task()
+  out, game = pathlib.Path(config.out), config.game()
   atomic.write_json(out / "config.json", {
       "experiment": "benchmarks", "episodes": config.episodes, "seed": config.seed,
-      "policies": list(POLICIES), "task": tasks.load(seed=config.seed, **task).task.config})
+      "policies": list(POLICIES), "task": {**game.settings(), "seed": config.seed},
+      "takers_strategy": game.takers_strategy})
   results = {}
   for name in POLICIES:
     if progress is not None:
       progress.set_description(name)
     log = KwyLog(out / f"{name}.kwy")
-    results[name] = summarize(evaluate(name, config.episodes, config.seed, progress, [log],
-                                       config.takers_strategy, **task))
+    results[name] = summarize(evaluate(name, config.episodes, config.seed, game, progress, [log]))
     log.close()
   atomic.write_json(out / "benchmarks.json", results)
   plot_histograms(results, out / "histograms.png")

@@ -25,7 +25,9 @@ import numpy as np
 from keepaway_mj import atomic, kernels, params
 from keepaway_mj.configs import Config, option, seed_option
 from keepaway_mj.decisions.policies import POLICIES
-from keepaway_mj.experiments import benchmarks, reference, statistics
+from keepaway_mj.experiments import benchmarks, statistics
+from keepaway_mj.play.game import Game
+from keepaway_mj.records import kwy
 
 # Our policy -> the framework player's -q policy that plays the same rule.
 FRAMEWORK = {"hold": "hold", "random": "rand", "hand-2005": "hand"}
@@ -121,12 +123,13 @@ def run(config: ConformanceConfig, progress=None) -> dict:
   for name in config.policies():
     if progress is not None:
       progress.set_description(f"{name}: ours")
-    ends = benchmarks.evaluate(name, config.episodes, config.seed, progress, vision=config.vision)
+    ends = benchmarks.evaluate(name, config.episodes, config.seed, Game(vision=config.vision),
+                               progress)
     ours = benchmarks.summarize(ends)
     if progress is not None:
       progress.set_description(f"{name}: server")
     games[name] = server_game(name, config, out / "server" / name)
-    server = benchmarks.describe(*reference.read_kwy(games[name]["kwy"]))
+    server = benchmarks.describe(*kwy.read(games[name]["kwy"]))
     if progress is not None:
       progress.update(config.episodes)
     rows[name] = compare(ours, server)

@@ -19,8 +19,7 @@ def run(config: DemoConfig) -> None:
   """Plays the episodes and prints one line per episode."""
   config.check()
   start = time.perf_counter()
-  ends = benchmarks.evaluate(config.policy, config.episodes, config.seed,
-                             takers_strategy=config.takers_strategy, **config.task())
+  ends = benchmarks.evaluate(config.policy, config.episodes, config.seed, config.game())
   wall = time.perf_counter() - start
   for e in ends:
     print(f"episode {e.episode:3d}  {e.duration_s:6.1f} s  ({e.reason})")

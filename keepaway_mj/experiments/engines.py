@@ -1,9 +1,9 @@
 """Where a sweep's jobs run: processes on this machine (`local`) or a Ray cluster (`ray`).
 
-A job is a picklable callable `job(folder, progress)` that writes everything it makes
-into `folder` (relative to the sweep's results folder: `job.folder`) and calls
-`progress.update(hours)` as it simulates; a learning job's folder also holds its last
-checkpoint, from which the job resumes when it is called again.
+A job (`Job`) is a picklable callable `job(folder, progress)` that writes everything it
+makes into `folder` (`job.folder`, under the sweep's results folder) and calls
+`progress.update(hours)` as it plays; the engines know only what it tells them: its files,
+the one holding a state it resumes from (a checkpoint), and how far that state had come.
 
 - `local` runs each job in a worker process that writes straight into the results folder.
 - `ray` runs each job as one Ray task with one CPU, in a scratch folder on whichever node
@@ -39,6 +39,19 @@ def cores() -> int:
   return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
 
 
+class Job:
+  """What an engine asks of a job; a job subclasses it and sets what applies to it."""
+
+  folder: str
+  hours = 0.0               # the simulated hours it reports in all
+  snapshot = None           # its file whose every new version is a state to resume from
+  last_files = ()           # names of its files written after all others, in this order
+
+  def resumes_from(self, folder) -> int:
+    """How far a new attempt in `folder` starts (episodes, say), for the lost workers' report."""
+    return 0
+
+
 def read_files(folder) -> dict:
   """Every regular file under `folder` as {relative path: bytes}, leaving out temporary ones."""
   folder = pathlib.Path(folder)
@@ -48,15 +61,13 @@ def read_files(folder) -> dict:
           if p.is_file() and not p.name.startswith(".")}
 
 
-def write_files(folder, files: dict) -> None:
-  """Writes {relative path: bytes} into `folder`, each file atomically.
-
-  A checkpoint's curve goes before the checkpoint (resume trims a longer curve) and
-  `summary.json`, which marks a finished job, goes last.
-  """
+def write_files(folder, files: dict, last=()) -> None:
+  """Writes {relative path: bytes} into `folder`, each file atomically; the files named in
+  `last` (a job's `last_files`, matched by file name) after the others, in that order."""
   folder = pathlib.Path(folder)
-  def order(name):
-    return (name.endswith("summary.json"), name.endswith("checkpoint.npz"), name)
+  def order(path):
+    name = pathlib.PurePosixPath(path).name
+    return (last.index(name) + 1 if name in last else 0, path)
   for name in sorted(files, key=order):
     with atomic.replacing(folder / name, "wb") as f:
       f.write(files[name])
@@ -261,7 +272,8 @@ class RayEngine(_Driver):
       except self.ray.exceptions.RayTaskError as e:
         raise e.as_instanceof_cause() from None
       self.attempts[key] += 1        # later snapshots of this job are stale
-      write_files(self.root / self.jobs[key].folder, files)
+      job = self.jobs[key]
+      write_files(self.root / job.folder, files, job.last_files)
       finished.append(ref)
     if lost:
       self.reports_pending += self._drain()
@@ -271,7 +283,8 @@ class RayEngine(_Driver):
     hours, snapshots = self.ray.get(self.inbox.take.remote())
     for (key, attempt), files in snapshots.items():
       if attempt == self.attempts.get(key):
-        write_files(self.root / self.jobs[key].folder, files)
+        job = self.jobs[key]
+        write_files(self.root / job.folder, files, job.last_files)
     return [t for t in map(self._take, hours) if t]
 
   def reports(self) -> list:
@@ -301,20 +314,23 @@ class _Inbox:
 
 
 class _Shipper(_Reporter):
-  """A Ray task's progress: also ships each new checkpoint of its folder to the driver.
+  """A Ray task's progress: also ships its folder to the driver at each new version of the
+  job's `snapshot`.
 
   `update` comes between episodes, never during a checkpoint's write, so the folder is
   consistent whenever it is read here.
   """
 
-  def __init__(self, key, attempt, inbox, folder):
+  def __init__(self, key, attempt, inbox, folder, snapshot):
     super().__init__(key, attempt, lambda report: inbox.report.remote(report))
-    self.inbox, self.folder = inbox, folder
+    self.inbox, self.folder, self.snapshot = inbox, folder, snapshot
     self.stamp = self._stamp()
 
   def _stamp(self):
+    if self.snapshot is None:
+      return None
     try:
-      s = os.stat(self.folder / "checkpoint.npz")
+      s = os.stat(self.folder / self.snapshot)
     except FileNotFoundError:
       return None
     return s.st_ino, s.st_mtime_ns, s.st_size
@@ -331,8 +347,8 @@ class _Shipper(_Reporter):
 def _run_ray(key, attempt, job, files, inbox):
   with tempfile.TemporaryDirectory(prefix="keepaway-mj-") as scratch:
     folder = pathlib.Path(scratch) / "job"
-    write_files(folder, files)
-    shipper = _Shipper(key, attempt, inbox, folder)
+    write_files(folder, files, job.last_files)
+    shipper = _Shipper(key, attempt, inbox, folder, job.snapshot)
     job(folder, shipper)
     shipper.flush()
     return read_files(folder)
@@ -371,7 +387,7 @@ def execute(jobs: list, root, engine, progress=None, done_hours=None) -> list:
         if losses[key] > RETRIES:
           raise RuntimeError(f"{job.folder}: its worker was lost {RETRIES + 1} times")
         lost_jobs.append({"folder": job.folder, "attempt": losses[key],
-                          "from_episode": _checkpoint_episodes(engine.root / job.folder)})
+                          "from_episode": job.resumes_from(engine.root / job.folder)})
         resubmit.append(key)
       for key in sorted(resubmit, key=order.get):      # in the jobs' own order
         running[engine.submit(key, engine.jobs[key])] = key
@@ -381,12 +397,3 @@ def execute(jobs: list, root, engine, progress=None, done_hours=None) -> list:
   engine.close()
   return lost_jobs
 
-
-def _checkpoint_episodes(folder) -> int:
-  """Episodes in the folder's checkpoint (0 if it has none): where a retry starts."""
-  import numpy as np
-  try:
-    with np.load(pathlib.Path(folder) / "checkpoint.npz", allow_pickle=False) as data:
-      return int(data["episodes"])
-  except FileNotFoundError:
-    return 0

@@ -13,6 +13,7 @@ import dataclasses
 from keepaway_mj.configs import option
 from keepaway_mj.decisions.policies import POLICIES
 from keepaway_mj.experiments import sweep
+from keepaway_mj.experiments.sweep import report
 
 RUNS = ({"alpha": 1 / 32}, {"alpha": 1 / 16}, {"alpha": 1 / 8}, {"alpha": 1 / 4},
         {"alpha": 1 / 8, "epsilon": 0.01})
@@ -44,4 +45,4 @@ def run(config: Figure7Config, progress=None, engine=None) -> dict:
 
 def table(result: dict) -> str:
   """The settings over seeds, then every run."""
-  return sweep.table(result) + "\n\n" + sweep.seeds_table(result)
+  return report.table(result) + "\n\n" + report.seeds_table(result)

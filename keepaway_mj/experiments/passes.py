@@ -7,10 +7,10 @@ the episode ends first, or when the ball comes back to the passer after leaving 
 
 import numpy as np
 
-from keepaway_mj import params, seeding, tasks
+from keepaway_mj import params, seeding
 from keepaway_mj.decisions import pass_evaluation, policies, state_variables
-from keepaway_mj.decisions.policy_space import Team
-from keepaway_mj.experiments.runner import Recorder, Runner
+from keepaway_mj.play.game import Game
+from keepaway_mj.play.runner import Recorder, Runner
 
 
 class PassOutcomes(Recorder):
@@ -54,12 +54,11 @@ class PassOutcomes(Recorder):
       self._resolve(False)
 
 
-def collect(episodes: int, seed: int, progress=None, **task_overrides):
+def collect(episodes: int, seed: int, progress=None, game: Game = Game()):
   """Plays the Random policy for `episodes` episodes; returns (features, outcomes) arrays."""
-  env = tasks.load(seed=seed, **task_overrides)
-  keepers, takers = env.task.keepers, env.task.takers
-  team = Team(keepers, takers, env.task.config["region"],
-              policies.Random(keepers, takers, seed=seeding.derive(seed, "policy")))
+  env = game.task(seed)
+  keepers, takers = game.keepers, game.takers
+  team = game.team(policies.Random(keepers, takers, seed=seeding.derive(seed, "policy")))
   outcomes = PassOutcomes(keepers, takers)
   Runner(env, team, [outcomes]).run(episodes, progress)
   return np.array(outcomes.features), np.array(outcomes.outcomes, float)

@@ -18,14 +18,14 @@ import time
 
 import numpy as np
 
-from keepaway_mj import atomic, seeding, tasks
+from keepaway_mj import atomic, seeding
 from keepaway_mj.configs import Config, option, seed_option
 from keepaway_mj.decisions import policies
-from keepaway_mj.decisions.policy_space import Team
 from keepaway_mj.decisions.state_variables import state_variables
-from keepaway_mj.experiments.runner import Recorder, Runner
 from keepaway_mj.learning import tilings
 from keepaway_mj.learning.value import ValueFunction
+from keepaway_mj.play.game import Game
+from keepaway_mj.play.runner import Recorder, Runner
 from keepaway_mj.tasks.vision import VISIONS
 from keepaway_mj.tilecoding import TileCoder
 
@@ -105,9 +105,9 @@ class DecisionRecords(Recorder):
 
 def collect(steps: int, seed: int, gamma: float, vision: str, episode_offset=0, progress=None):
   """Plays the hand-coded policy until `steps` decision steps are recorded (whole episodes)."""
-  env = tasks.load(seed=seed, vision=vision)
-  t = env.task
-  team = Team(t.keepers, t.takers, t.config["region"], policies.make("hand", t.keepers, t.takers))
+  game = Game(vision=vision)
+  env = game.task(seed)
+  team = game.team(policies.make("hand", game.keepers, game.takers))
   records = DecisionRecords(gamma, episode_offset, progress)
   runner = Runner(env, team, [records])
   while len(records.returns) < steps:

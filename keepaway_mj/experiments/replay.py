@@ -6,7 +6,6 @@ import subprocess
 import sys
 import warnings
 
-from keepaway_mj import tasks
 from keepaway_mj.configs import TaskConfig, option, policy_option
 from keepaway_mj.experiments import benchmarks
 
@@ -40,18 +39,15 @@ def record(config: ReplayConfig):
   if config.video is not None:
     frames.check_video_path(config.video)
     frames.check_renderer()           # before any play, not after it
-  task = config.task()
-  settings = tasks.load(seed=config.seed, **task).task.config
   with contextlib.ExitStack() as stack:
     rec = stack.enter_context(recording(config.rerun, f"replay-{config.policy}-{config.seed}"))
-    views = [RerunView(rec, settings["keepers"], settings["takers"], settings["region"],
-                       settings["vision"])]
+    views = [RerunView(rec, config.keepers, config.takers, config.region, config.vision)]
     if config.video is not None:
       video = frames.VideoRecorder(stack.enter_context(frames.video_file(config.video)))
       stack.callback(video.close)
       views.append(video)
-    benchmarks.evaluate(config.policy, config.episodes, config.seed, recorders=views,
-                        takers_strategy=config.takers_strategy, **task)
+    benchmarks.evaluate(config.policy, config.episodes, config.seed, config.game(),
+                        recorders=views)
   if config.spawn:
     open_viewer(config.rerun)
   return config.rerun

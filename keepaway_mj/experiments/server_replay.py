@@ -21,10 +21,9 @@ import numpy as np
 
 from keepaway_mj import atomic
 from keepaway_mj.decisions import policies
-from keepaway_mj.decisions.policy_space import Team
-from keepaway_mj.experiments import reference
+from keepaway_mj.play.game import Game
+from keepaway_mj.records import kwy
 from keepaway_mj.skills import SKILL_NAMES
-from keepaway_mj.tasks import keepaway as keepaway_task
 
 KEEPERS, TAKERS = 3, 2
 COMMANDS = ("none", "dash", "turn", "kick")
@@ -37,7 +36,7 @@ FIELDS = ("cycle", "episode", "ball", "players", "counts")
 def _episodes(kwy_path, episodes):
   """(start, end) cycles of the log's first `episodes` whole episodes (the first, begun before
   the players were ready, is skipped)."""
-  rows = [(start, end) for _, start, end, *_ in reference.kwy_rows(kwy_path)]
+  rows = [(start, end) for _, start, end, *_ in kwy.rows(kwy_path)]
   rows = rows[1:episodes + 1]
   if not rows:
     raise ValueError(f"{kwy_path} holds no whole episode")
@@ -126,9 +125,10 @@ def replay(data: dict, policy: str = "hand-2005") -> dict:
   the speed cap), `turn_ratio` (server's turn / ours, both turning) and `kick_error` (m/cycle
   between the balls our kick and the server's send, both kicking).
   """
-  env = keepaway_task.load(seed=0, vision="full", noise=False)
+  game = Game(keepers=KEEPERS, takers=TAKERS, region=20.0, vision="full", noise=False)
+  env = game.task(0)
   task, physics = env.task, env.physics
-  team = Team(KEEPERS, TAKERS, 20.0, policies.make(policy, KEEPERS, TAKERS, seed=1))
+  team = game.team(policies.make(policy, KEEPERS, TAKERS, seed=1))
   same = collections.defaultdict(lambda: [0, 0])
   samples = collections.defaultdict(list)
   cycle, episode = data["cycle"], data["episode"]

@@ -130,6 +130,21 @@ class Keepaway(control.Task):
     pos, vel, heading, neck = physics.state()
     self._observation = self._vision.reset(self.random, pos, vel, heading, neck)
 
+  def state(self) -> dict:
+    """What carries over from one episode to the next, for a checkpoint: the random
+    stream's state and the players' headings and necks (copies)."""
+    return {"random": self.random.bit_generator.state, "headings": self._headings.copy(),
+            "necks": self._necks.copy()}
+
+  def load_state(self, state: dict) -> None:
+    """Restores what `state` returned; ValueError or TypeError if it is not this task's."""
+    headings, necks = np.asarray(state["headings"]), np.asarray(state["necks"])
+    if headings.shape != self._headings.shape or necks.shape != self._necks.shape:
+      raise ValueError(f"the state is of {headings.size} players' headings and {necks.size} "
+                       f"necks; this task has {self.players} players")
+    self.random.bit_generator.state = state["random"]
+    self._headings[:], self._necks[:] = headings, necks
+
   def _name(self, player: int) -> str:
     return f"keeper_{player}" if player < self.keepers else f"taker_{player - self.keepers}"
 

@@ -18,7 +18,7 @@ import pathlib
 import numpy as np
 
 from keepaway_mj import field, params
-from keepaway_mj.experiments.runner import Recorder
+from keepaway_mj.play.runner import Recorder
 
 CAMERAS = ("overhead", "stand")
 WIDTH, HEIGHT = 480, 480

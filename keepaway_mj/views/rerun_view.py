@@ -19,7 +19,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from keepaway_mj import params
-from keepaway_mj.experiments.runner import Recorder
+from keepaway_mj.play.runner import Recorder
 from keepaway_mj.skills import SKILL_NAMES
 
 KEEPER_COLOUR, TAKER_COLOUR = (40, 90, 220), (220, 40, 40)

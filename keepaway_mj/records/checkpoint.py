@@ -1,0 +1,90 @@
+"""A learning run's checkpoint, `checkpoint.npz`: weights, learner and task state, the run's identity.
+
+Plain arrays, no pickle.  Version 3 adds the run's identity and its curve's checksum;
+a version 2 checkpoint (the server game) can be read, and so evaluated, but not resumed.
+`load` checks the file's form; what its config means is the run's to check.
+"""
+
+import json
+import pathlib
+
+import numpy as np
+
+from keepaway_mj import atomic
+
+VERSION = 3
+READABLE_VERSIONS = (2, 3)
+# Each array a checkpoint needs: its kind (numpy's dtype.kind letters) and dimensions.
+ARRAYS = {"version": ("iu", 0), "config": ("U", 0), "learner_kind": ("U", 0),
+          "weights": ("f", 3), "action_counts": ("iu", 1), "learner_random": ("U", 0),
+          "task_random": ("U", 0), "headings": ("f", 1), "necks": ("f", 1),
+          "episodes": ("iu", 0), "cycles": ("iu", 0), "wall_s": ("fiu", 0)}
+IDENTITY_ARRAYS = {"run_id": ("U", 0), "curve_sha256": ("U", 0)}     # from version 3
+JSON_ARRAYS = ("config", "learner_random", "task_random")
+
+
+def save(path, *, config: str, learner_kind: str, learner_state: dict, run_id: str,
+         curve_sha256: str, task_state: dict, episodes: int, cycles: int, wall_s: float) -> None:
+  """Writes the checkpoint atomically; `config` is the run's config as JSON, `task_state` the
+  task's `state()`."""
+  arrays = dict(learner_state)
+  arrays.update(version=np.array(VERSION), config=np.array(config),
+                learner_kind=np.array(learner_kind), run_id=np.array(run_id),
+                curve_sha256=np.array(curve_sha256),
+                task_random=np.array(json.dumps(task_state["random"])),
+                # The coach carries the players' headings and necks over to the next episode.
+                headings=task_state["headings"], necks=task_state["necks"],
+                episodes=np.array(episodes), cycles=np.array(cycles), wall_s=np.array(wall_s))
+  with atomic.replacing(path, "wb") as f:
+    np.savez_compressed(f, **arrays)
+
+
+def task_state(saved: dict) -> dict:
+  """The task's state as the checkpoint `saved` holds it, for the task's `load_state`."""
+  return {"random": json.loads(str(saved["task_random"])), "headings": saved["headings"],
+          "necks": saved["necks"]}
+
+
+def load(path) -> dict:
+  """The checkpoint's arrays, or ValueError saying why it cannot be used."""
+  path = pathlib.Path(path)
+  try:
+    with np.load(path, allow_pickle=False) as data:
+      saved = {k: data[k] for k in data.files}
+  except FileNotFoundError:
+    raise ValueError(f"no checkpoint at {path}") from None
+  except Exception as e:    # zipfile, zlib and numpy raise many kinds for a damaged file
+    raise ValueError(f"checkpoint {path} is corrupt or truncated: {e}") from None
+  missing = set(ARRAYS) - set(saved)
+  if missing:
+    raise ValueError(f"checkpoint {path} lacks {sorted(missing)}")
+  version = saved["version"]
+  if version.dtype.kind not in "iu" or version.ndim or int(version) not in READABLE_VERSIONS:
+    raise ValueError(f"checkpoint {path} has version {version}, this keepaway-mj reads "
+                     f"{', '.join(map(str, READABLE_VERSIONS))}")
+  wanted = dict(ARRAYS, **(IDENTITY_ARRAYS if int(version) >= 3 else {}))
+  for key, (kinds, ndim) in wanted.items():
+    a = saved.get(key)
+    if a is None:
+      raise ValueError(f"checkpoint {path} lacks {key!r}")
+    if a.dtype.kind not in kinds or a.ndim != ndim:
+      raise ValueError(f"checkpoint {path} is damaged: {key!r} is a {a.ndim}-d {a.dtype} array")
+  for key in JSON_ARRAYS:
+    try:
+      json.loads(str(saved[key]))
+    except ValueError:
+      raise ValueError(f"checkpoint {path} is damaged: {key!r} is not JSON") from None
+  if min(int(saved["episodes"]), int(saved["cycles"])) < 0:
+    raise ValueError(f"checkpoint {path} is damaged: negative counts")
+  if not np.isfinite(saved["weights"]).all():
+    raise ValueError(f"checkpoint {path} is damaged: its weights are not finite (NaN or inf)")
+  return saved
+
+
+def episodes(path) -> int:
+  """The episodes a checkpoint at `path` has played (0 if there is none): where a resume starts."""
+  try:
+    with np.load(pathlib.Path(path), allow_pickle=False) as data:
+      return int(data["episodes"])
+  except FileNotFoundError:
+    return 0

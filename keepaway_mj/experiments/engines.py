@@ -7,10 +7,9 @@ the one holding a state it resumes from (a checkpoint), and how far that state h
 
 - `local` runs each job in a worker process that writes straight into the results folder.
 - `ray` runs each job as one Ray task with one CPU, in a scratch folder on whichever node
-  runs it: the task receives the folder's files (a checkpoint to resume from), ships each
-  new checkpoint back to the driver as it is written, and returns every file at the end.
-  The driver writes them into the results folder atomically, so no node needs the
-  driver's file system.
+  runs it: the task receives the folder's files, ships each new checkpoint back as it is
+  written and returns every file at the end, which the driver writes into the results
+  folder atomically: no node needs the driver's file system.
 
 On either engine, a job whose worker dies (killed, out of memory, node lost) runs again
 from the last checkpoint that reached the results folder, up to `RETRIES` times.  On

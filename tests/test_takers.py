@@ -9,7 +9,7 @@ from conftest import DASH, KICK, TURN, idle, place
 from keepaway_mj import tasks
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policy_space import Team
-from keepaway_mj.experiments.runner import Recorder, Runner
+from keepaway_mj.play.runner import Recorder, Runner
 from keepaway_mj.skills import FACE_BALL, GOTOBALL, HOLD, taker
 from test_skills import C, KICKABLE, fresh_chase, true_state
 

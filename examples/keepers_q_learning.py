@@ -20,6 +20,7 @@ from keepaway_mj.adapters.keepers_env import KeepersParallelEnv
 from keepaway_mj.atomic import write_text
 from keepaway_mj.configs import flag_type
 from keepaway_mj.experiments import learning
+from keepaway_mj.records import curve
 from keepaway_mj.tasks.vision import VISIONS
 
 
@@ -28,13 +29,13 @@ def train(hours: float, seed: int, vision: str) -> list:
   config = learning.LearnConfig(seed=seed, vision=vision, hours=hours)
   learner = learning.make_learner(config)
   env = KeepersParallelEnv(vision=vision)
-  limit = round(hours * learning.CYCLES_PER_HOUR)
+  limit = round(hours * curve.CYCLES_PER_HOUR)
   rows, total = [], 0
 
   def row(cycles, reason):
     nonlocal total
     total += cycles
-    rows.append((len(rows), round(total / learning.CYCLES_PER_HOUR, 6),
+    rows.append((len(rows), round(total / curve.CYCLES_PER_HOUR, 6),
                  round(cycles * params.TIMING.cycle_s, 1), reason))
 
   observations, infos = env.reset(seed=seed)
@@ -69,7 +70,7 @@ def main():
         f"{rows[-1][1]:.2f} simulated h; mean of the last {len(last)}: {last.mean():.2f} s")
   if args.out:
     os.makedirs(args.out, exist_ok=True)
-    write_text(os.path.join(args.out, "curve.csv"), learning.Curve(rows).csv())
+    write_text(os.path.join(args.out, "curve.csv"), curve.text(rows))
 
 
 if __name__ == "__main__":

@@ -8,7 +8,8 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import keepaway_mj  # noqa: F401
-from keepaway_mj.adapters.gym_env import MAX_EMPTY_EPISODES, KeepawayEnv
+from keepaway_mj.adapters.decision_game import MAX_EMPTY_EPISODES
+from keepaway_mj.adapters.gym_env import KeepawayEnv
 from keepaway_mj.decisions.state_variables import names, state_variables
 
 

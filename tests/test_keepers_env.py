@@ -13,6 +13,7 @@ from keepaway_mj import params  # noqa: E402
 from keepaway_mj.adapters.gym_env import KeepawayEnv  # noqa: E402
 from keepaway_mj.adapters.keepers_env import KeepersParallelEnv, aec_env  # noqa: E402
 from keepaway_mj.experiments import learning  # noqa: E402
+from keepaway_mj.records import curve  # noqa: E402
 
 KEEPERS = ["keeper_0", "keeper_1", "keeper_2"]
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -150,8 +151,7 @@ def test_the_example_learns_the_very_run_of_learn_with_the_same_seed(tmp_path):
   spec.loader.exec_module(example)
   rows = example.train(0.3, 3, "full")
   learning.run(learning.LearnConfig(seed=3, hours=0.3), tmp_path)
-  assert learning.read_curve(tmp_path / "curve.csv") == [
-      (e, h, d, r) for e, h, d, r in learning.parse_curve(learning.Curve(rows).csv())]
+  assert curve.read(tmp_path / "curve.csv") == curve.parse(curve.text(rows))
 
 
 def test_reset_reports_the_episodes_that_ended_before_any_decision():

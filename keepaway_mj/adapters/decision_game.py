@@ -4,15 +4,15 @@ A `DecisionGame` holds a keepaway task, the team with no decision policy and the
 and plays the runner's episode up to each decision step, where its caller answers.
 """
 
+import dataclasses
 import numbers
 
 import gymnasium
 import numpy as np
 
-from keepaway_mj import tasks
 from keepaway_mj.decisions import state_variables
-from keepaway_mj.decisions.policy_space import Team
-from keepaway_mj.experiments.runner import Runner
+from keepaway_mj.play.game import Game
+from keepaway_mj.play.runner import Runner
 from keepaway_mj.skills import DECIDE
 
 # Episodes in a row that may end before their first decision (the ball out untouched)
@@ -34,23 +34,20 @@ class DecisionGame:
   """Keepaway at the decision level: the runner's episode, paused at each decision step.
 
   Args:
-    keepers, takers, region, vision, noise, time_limit: the task's settings
-      (`keepaway_mj.tasks.load`).
-    takers_strategy: a name in `keepaway_mj.skills.taker.TAKERS`.
+    game: the task's settings and the takers' strategy (`keepaway_mj.play.game.Game`).
   """
 
-  def __init__(self, keepers, takers, region, vision, noise, time_limit, takers_strategy):
-    self.env = tasks.load(keepers=keepers, takers=takers, region=region, vision=vision,
-                          noise=noise, time_limit=time_limit, seed=None)
-    config = self.env.task.config            # checked, and in Python types
-    self.keepers, self.takers = config["keepers"], config["takers"]
-    self.config = dict(keepers=self.keepers, takers=self.takers, region=config["region"],
-                       vision=vision, noise=config["noise"], time_limit=float(time_limit))
-    self.team = Team(self.keepers, self.takers, config["region"], policy=None,
-                     takers_strategy=takers_strategy)
+  def __init__(self, game: Game):
+    self.env = game.task()
+    task = self.env.task            # its settings checked, and in Python types
+    self.keepers, self.takers = task.keepers, task.takers
+    self.game = dataclasses.replace(game, keepers=task.keepers, takers=task.takers,
+                                    region=task.config["region"], noise=task.noise,
+                                    time_limit=float(game.time_limit))
+    self.team = self.game.team(policy=None)
     self.runner = Runner(self.env, self.team)
     self.names = tuple(state_variables.names(self.keepers, self.takers))
-    high = np.full(len(self.names), 2.0 * config["region"])
+    high = np.full(len(self.names), 2.0 * self.game.region)
     high[state_variables.Layout(self.keepers, self.takers).mate_angle] = 180.0
     self.space = gymnasium.spaces.Box(0.0, high, (len(self.names),), np.float64)
     self._game = None
@@ -65,7 +62,7 @@ class DecisionGame:
   def reseed(self, seed: int) -> None:
     """A fresh task with this seed, not just a fresh random stream: the coach carries the
     players' headings over from the last episode, so only a new task repeats an episode."""
-    self.env = tasks.load(**self.config, seed=seed)
+    self.env = self.game.task(seed)
     self.runner = Runner(self.env, self.team)
 
   def start(self):
@@ -82,7 +79,7 @@ class DecisionGame:
     self._game = None
     raise ValueError(
         f"{MAX_EMPTY_EPISODES} episodes in a row ended before any forward's first decision "
-        f"(time_limit={self.config['time_limit']:g} s, region={self.config['region']:g} m): "
+        f"(time_limit={self.game.time_limit:g} s, region={self.game.region:g} m): "
         "no forward can reach the ball; give the episodes more time")
 
   @property

@@ -21,23 +21,13 @@ Rendering: render_mode="rgb_array" gives the field through the overhead camera
 (needs MUJOCO_GL=egl or osmesa; see `keepaway_mj.views.frames`).
 """
 
-import math
-import numbers
-
 import gymnasium
 import numpy as np
 
-from keepaway_mj import params, tasks
-from keepaway_mj.decisions import state_variables
-from keepaway_mj.decisions.policy_space import Team
-from keepaway_mj.experiments.runner import Runner
-from keepaway_mj.skills import taker
+from keepaway_mj import params
+from keepaway_mj.adapters.decision_game import DecisionGame, check_seed
+from keepaway_mj.play.game import Game
 from keepaway_mj.views import frames
-
-# Episodes in a row that may end before their first decision (the ball out untouched)
-# before reset gives up: with noise a few may, but a hundred means no forward can ever
-# reach the ball, say under a time limit of a cycle or two.
-MAX_EMPTY_EPISODES = 100
 
 
 class KeepawayEnv(gymnasium.Env):
@@ -45,74 +35,39 @@ class KeepawayEnv(gymnasium.Env):
 
   metadata = {"render_modes": ["rgb_array"], "render_fps": frames.FPS}
 
-  def __init__(self, keepers: int = 3, takers: int = 2, region: float = params.COACH.region,
-               vision: str = "full", noise: bool = True, time_limit: float = math.inf,
-               render_mode=None, takers_strategy: str = taker.DEFAULT):
+  def __init__(self, keepers: int = Game.keepers, takers: int = Game.takers,
+               region: float = Game.region, vision: str = Game.vision, noise: bool = Game.noise,
+               time_limit: float = Game.time_limit, render_mode=None,
+               takers_strategy: str = Game.takers_strategy):
     if render_mode is not None and render_mode not in self.metadata["render_modes"]:
       raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, "
                        f"got {render_mode!r} (for a recording of many episodes see `python "
                        "train.py replay`)")
     self.render_mode = render_mode
-    self._env = tasks.load(keepers=keepers, takers=takers, region=region, vision=vision,
-                           noise=noise, time_limit=time_limit, seed=None)
-    config = self._env.task.config            # checked, and in Python types
-    keepers, takers, region = config["keepers"], config["takers"], config["region"]
-    self._config = dict(keepers=keepers, takers=takers, region=region, vision=vision,
-                        noise=config["noise"], time_limit=float(time_limit))
-    self.keepers = keepers
-    self.team = Team(keepers, takers, region, policy=None, takers_strategy=takers_strategy)
-    self.runner = Runner(self._env, self.team)
-    self.observation_names = tuple(state_variables.names(keepers, takers))
-    n = len(self.observation_names)
-    layout = state_variables.Layout(keepers, takers)
-    high = np.full(n, 2.0 * region)
-    high[layout.mate_angle] = 180.0
-    self._high = high
-    self.observation_space = gymnasium.spaces.Box(0.0, high, (n,), np.float64)
-    self.action_space = gymnasium.spaces.Discrete(keepers)
-    self._game = None
+    self._play = DecisionGame(Game(keepers, takers, region, vision, noise, time_limit,
+                                   takers_strategy))
+    self.game, self.team, self.keepers = self._play.game, self._play.team, self._play.keepers
+    self.observation_names = self._play.names
+    self.observation_space = self._play.space
+    self.action_space = gymnasium.spaces.Discrete(self.keepers)
     self._camera = frames.FieldCamera()
 
-  def _observe(self, state) -> np.ndarray:
-    return np.clip(state, 0.0, self._high)
-
-  def _final_observation(self) -> np.ndarray:
-    """The last deciding forward's state variables, from its beliefs after the final cycle."""
-    team = self.team
-    # Updates the beliefs with the final observation; the commands it plans are never sent.
-    team.plan(self.runner.step.observation)
-    state, _ = state_variables.state_variables(team.world.position[self._forward],
-                                               self._forward + 1, self.keepers)
-    return self._observe(state)
+  @property
+  def runner(self):
+    """The runner playing the episodes (its `env` is the dm_control task)."""
+    return self._play.runner
 
   def reset(self, *, seed=None, options=None):
+    seed = check_seed(seed)
     if seed is not None:
-      if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, numbers.Integral):
-        raise ValueError(f"seed must be a non-negative integer or None, got {seed!r}")
-      # A fresh task, not just a fresh random stream: the coach carries the players'
-      # headings over from the last episode, so only a new task repeats an episode.
-      self._env = tasks.load(**self._config, seed=seed)
-      self.runner = Runner(self._env, self.team)
-      seed = int(seed)
+      self._play.reseed(seed)
     super().reset(seed=seed)
-    for _ in range(MAX_EMPTY_EPISODES):
-      self._game = self.runner.play()
-      try:
-        forward, state, cycle = next(self._game)
-        break
-      except StopIteration:
-        continue      # the ball went out before any forward touched it: a new episode
-    else:
-      self._game = None
-      raise ValueError(
-          f"{MAX_EMPTY_EPISODES} episodes in a row ended before any forward's first decision "
-          f"(time_limit={self._config['time_limit']:g} s, region={self._config['region']:g} m): "
-          "no forward can reach the ball; give the episodes more time")
-    self._forward, self._cycle, self._obs = forward, cycle, self._observe(state)
-    return self._obs, {"forward": forward, "cycles": cycle, "end_reason": ""}
+    forward, state, cycle, _ = self._play.start()
+    self._forward, self._cycle = forward, cycle
+    return state, {"forward": forward, "cycles": cycle, "end_reason": ""}
 
   def step(self, action):
-    if self._game is None:
+    if not self._play.playing:
       raise RuntimeError("call reset() before step()")
     if isinstance(action, (bool, np.bool_)) or not (
         isinstance(action, (int, np.integer)) or (type(action) is np.ndarray    # not masked
@@ -123,19 +78,17 @@ class KeepawayEnv(gymnasium.Env):
     if not self.action_space.contains(int(action)):
       raise ValueError(f"action must be in [0, {self.keepers - 1}] (0 = hold, k = pass to the "
                        f"k-th nearest teammate), got {int(action)}")
-    try:
-      forward, state, cycle = self._game.send(int(action))
-    except StopIteration as stop:
-      end = stop.value
-      self._game = None
-      cycle = self._env.task.cycle
+    after = self._play.send(int(action))
+    if after is None:
+      reason, cycle = self._play.end.reason, self._play.cycle
       reward = (cycle - self._cycle) * params.TIMING.cycle_s
-      info = {"forward": self._forward, "cycles": cycle, "end_reason": end.reason}
-      return (self._final_observation(), reward, end.reason != "time", end.reason == "time",
-              info)
+      info = {"forward": self._forward, "cycles": cycle, "end_reason": reason}
+      # The last deciding forward's view of the final state.
+      return self._play.state_of(self._forward), reward, reason != "time", reason == "time", info
+    forward, state, cycle = after
     reward = (cycle - self._cycle) * params.TIMING.cycle_s
-    self._forward, self._cycle, self._obs = forward, cycle, self._observe(state)
-    return self._obs, reward, False, False, {"forward": forward, "cycles": cycle, "end_reason": ""}
+    self._forward, self._cycle = forward, cycle
+    return state, reward, False, False, {"forward": forward, "cycles": cycle, "end_reason": ""}
 
   def render(self):
     """The field now, as an (H, W, 3) uint8 frame, for render_mode="rgb_array"."""
@@ -143,7 +96,7 @@ class KeepawayEnv(gymnasium.Env):
       gymnasium.logger.warn("render() without a render_mode: make the env with "
                             "render_mode=\"rgb_array\"")
       return None
-    return self._camera(self._env.physics)
+    return self._camera(self._play.env.physics)
 
   def close(self):
     self._camera.close()

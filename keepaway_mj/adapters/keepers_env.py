@@ -38,7 +38,6 @@ Version history: v0, the first.
 """
 
 import functools
-import math
 import numbers
 
 import gymnasium
@@ -49,7 +48,7 @@ from pettingzoo.utils.conversions import parallel_to_aec
 from keepaway_mj import params
 from keepaway_mj.adapters.agents import check_agents
 from keepaway_mj.adapters.decision_game import DecisionGame, check_seed
-from keepaway_mj.skills import taker
+from keepaway_mj.play.game import Game
 from keepaway_mj.views import frames
 
 
@@ -59,15 +58,17 @@ class KeepersParallelEnv(ParallelEnv):
   metadata = {"name": "keepaway_keepers_v0", "render_modes": ["rgb_array"],
               "render_fps": frames.FPS}
 
-  def __init__(self, keepers: int = 3, takers: int = 2, region: float = params.COACH.region,
-               vision: str = "full", noise: bool = True, time_limit: float = math.inf,
-               render_mode=None, takers_strategy: str = taker.DEFAULT):
+  def __init__(self, keepers: int = Game.keepers, takers: int = Game.takers,
+               region: float = Game.region, vision: str = Game.vision, noise: bool = Game.noise,
+               time_limit: float = Game.time_limit, render_mode=None,
+               takers_strategy: str = Game.takers_strategy):
     if render_mode is not None and render_mode not in self.metadata["render_modes"]:
       raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, "
                        f"got {render_mode!r}")
     self.render_mode = render_mode
-    self._game = DecisionGame(keepers, takers, region, vision, noise, time_limit,
-                              takers_strategy)
+    self._game = DecisionGame(Game(keepers, takers, region, vision, noise, time_limit,
+                                   takers_strategy))
+    self.game = self._game.game
     self.possible_agents = [f"keeper_{i}" for i in range(self._game.keepers)]
     self.observation_names = self._game.names
     self.agents = []

@@ -5,7 +5,6 @@ and plays the runner's episode up to each decision step, where its caller answer
 """
 
 import dataclasses
-import numbers
 
 import gymnasium
 import numpy as np
@@ -20,14 +19,6 @@ from keepaway_mj.skills import DECIDE
 # reach the ball, say under a time limit of a cycle or two.
 MAX_EMPTY_EPISODES = 100
 
-
-def check_seed(seed) -> int | None:
-  """The seed as an int (None stays None); ValueError unless a non-negative integer."""
-  if seed is None:
-    return None
-  if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, numbers.Integral) or seed < 0:
-    raise ValueError(f"seed must be a non-negative integer or None, got {seed!r}")
-  return int(seed)
 
 
 class DecisionGame:

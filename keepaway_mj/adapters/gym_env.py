@@ -25,7 +25,8 @@ import gymnasium
 import numpy as np
 
 from keepaway_mj import params
-from keepaway_mj.adapters.decision_game import DecisionGame, check_seed
+from keepaway_mj.adapters.checks import check_render_mode, check_seed
+from keepaway_mj.adapters.decision_game import DecisionGame
 from keepaway_mj.play.game import Game
 from keepaway_mj.views import frames
 
@@ -39,10 +40,8 @@ class KeepawayEnv(gymnasium.Env):
                region: float = Game.region, vision: str = Game.vision, noise: bool = Game.noise,
                time_limit: float = Game.time_limit, render_mode=None,
                takers_strategy: str = Game.takers_strategy):
-    if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-      raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, "
-                       f"got {render_mode!r} (for a recording of many episodes see `python "
-                       "train.py replay`)")
+    check_render_mode(render_mode, self.metadata, " (for a recording of many episodes "
+                      "see `python train.py replay`)")
     self.render_mode = render_mode
     self._play = DecisionGame(Game(keepers, takers, region, vision, noise, time_limit,
                                    takers_strategy))

@@ -46,8 +46,8 @@ from pettingzoo import ParallelEnv
 from pettingzoo.utils.conversions import parallel_to_aec
 
 from keepaway_mj import params
-from keepaway_mj.adapters.agents import check_agents
-from keepaway_mj.adapters.decision_game import DecisionGame, check_seed
+from keepaway_mj.adapters.checks import check_agents, check_render_mode, check_seed
+from keepaway_mj.adapters.decision_game import DecisionGame
 from keepaway_mj.play.game import Game
 from keepaway_mj.views import frames
 
@@ -62,9 +62,7 @@ class KeepersParallelEnv(ParallelEnv):
                region: float = Game.region, vision: str = Game.vision, noise: bool = Game.noise,
                time_limit: float = Game.time_limit, render_mode=None,
                takers_strategy: str = Game.takers_strategy):
-    if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-      raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, "
-                       f"got {render_mode!r}")
+    check_render_mode(render_mode, self.metadata)
     self.render_mode = render_mode
     self._game = DecisionGame(Game(keepers, takers, region, vision, noise, time_limit,
                                    takers_strategy))

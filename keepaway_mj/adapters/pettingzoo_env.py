@@ -23,7 +23,7 @@ import numpy as np
 from pettingzoo import ParallelEnv
 
 from keepaway_mj import tasks
-from keepaway_mj.adapters.agents import check_agents
+from keepaway_mj.adapters.checks import check_agents, check_render_mode
 from keepaway_mj.play.game import Game
 from keepaway_mj.tasks.keepaway import ACTION_FIELDS
 from keepaway_mj.views import frames
@@ -41,9 +41,7 @@ class KeepawayParallelEnv(ParallelEnv):
   def __init__(self, keepers: int = Game.keepers, takers: int = Game.takers,
                region: float = Game.region, vision: str = Game.vision, noise: bool = Game.noise,
                time_limit: float = Game.time_limit, render_mode=None):
-    if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-      raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, "
-                       f"got {render_mode!r}")
+    check_render_mode(render_mode, self.metadata)
     self.render_mode = render_mode
     self._camera = frames.FieldCamera()
     # Every player is an agent here: the takers' strategy plays no part.

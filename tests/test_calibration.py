@@ -29,28 +29,18 @@ def big_env():
   return env
 
 
-def test_ball_decays_by_0_94_per_cycle(big_env):
+@pytest.mark.parametrize("body, index, start, cycles", [
+    (params.BALL, 0, [1.0, 0.5], 10), (params.PLAYER, 3, [0.0, -0.9], 5)], ids=["ball", "player"])
+def test_a_free_body_keeps_its_decay_of_its_speed_each_cycle(big_env, body, index, start, cycles):
   env = big_env
   velocities = np.zeros((6, 2))
-  velocities[0] = [1.0, 0.5]
+  velocities[index] = start
   place(env, velocities=velocities)
-  speeds = [speed(env.physics.velocities()[0])]
-  for _ in range(10):
+  speeds = [speed(env.physics.velocities()[index])]
+  for _ in range(cycles):
     env.step(idle(env))
-    speeds.append(speed(env.physics.velocities()[0]))
-  np.testing.assert_allclose(np.array(speeds[1:]) / speeds[:-1], params.BALL.decay, rtol=1e-9)
-
-
-def test_player_decays_by_0_4_per_cycle(big_env):
-  env = big_env
-  velocities = np.zeros((6, 2))
-  velocities[3] = [0.0, -0.9]
-  place(env, velocities=velocities)
-  speeds = [speed(env.physics.velocities()[3])]
-  for _ in range(5):
-    env.step(idle(env))
-    speeds.append(speed(env.physics.velocities()[3]))
-  np.testing.assert_allclose(np.array(speeds[1:]) / speeds[:-1], params.PLAYER.decay, rtol=1e-9)
+    speeds.append(speed(env.physics.velocities()[index]))
+  np.testing.assert_allclose(np.array(speeds[1:]) / speeds[:-1], body.decay, rtol=1e-9)
 
 
 def test_a_full_dash_tends_to_1_m_per_cycle_and_the_stored_speed_to_0_4(big_env):

@@ -111,8 +111,10 @@ def test_a_taker_strategy_registered_as_documented_plays_its_own_game(tmp_path):
   # docs/ARCHITECTURE.md: register it in TAKERS and give it its branch in `play`.
   path = src / "keepaway_mj" / "skills" / "taker.py"
   edit(path, "\n\ndef number(name: str) -> int:", CHASE.rstrip("\n") + "\n\n\ndef number(name: str) -> int:")
-  edit(path, "  if strategy == 0:\n", "  if strategy == 2:\n    return chase_only(me, pos, vel, facing, "
-       "conf, heading, neck, keepers, speed, chase, c, out)\n  if strategy == 0:\n")
+  # Its number is its place in TAKERS: after every strategy already there.
+  branch = (f"  if strategy == {len(taker.TAKERS)}:\n    return chase_only(me, pos, vel, facing, "
+            "conf, heading, neck, keepers, speed, chase, c, out)\n")
+  edit(path, "  if strategy == 0:\n", branch + "  if strategy == 0:\n")
   after = strategies_cycles(src, cache, *taker.TAKERS, "chase")
   assert {name: after[name] for name in before} == before
   assert after["chase"] not in before.values()

@@ -65,3 +65,107 @@ def test_tilings_that_do_not_agree_are_refused():
   with pytest.raises(ValueError, match="differ"):
     transfer.transfer(np.zeros((3, 3, 4096)), c3, c4, SOURCE, TARGET,
                       transfer.highs(*TARGET, 25.0))
+
+
+# --- learn --init-from: a 4v3 run started from a finished 3v2 run -------------------------
+
+import dataclasses
+import json
+
+from keepaway_mj.experiments import learning
+from keepaway_mj.play.runner import Recorder
+
+TARGET_GAME = dict(keepers=4, takers=3, region=25.0)
+
+
+@pytest.fixture(scope="module")
+def source_run(tmp_path_factory):
+  """A finished tiny 3v2 run (0.05 simulated hours)."""
+  out = tmp_path_factory.mktemp("source")
+  learning.run(learning.LearnConfig(hours=0.05, seed=1), out)
+  return out
+
+
+class FirstDecision(Recorder):
+  """Every forward's action values at the run's first decision, before any update."""
+
+  def __init__(self):
+    self.state, self.q = None, None
+
+  def on_decision(self, runner, decision):
+    if self.state is None:
+      learner = runner.team.policy
+      tiles = learner.coder.tiles(decision.state)
+      self.state = decision.state
+      self.q = [learner.q(f, tiles) for f in range(learner.keepers)]
+
+
+def test_a_4v3_run_from_a_3v2_run_starts_at_the_mapped_values(source_run, tmp_path):
+  config = learning.LearnConfig(hours=0.002, seed=2, init_from=str(source_run), **TARGET_GAME)
+  first = FirstDecision()
+  result = learning.run(config, tmp_path, recorders=[first])
+  saved = learning.load_checkpoint(source_run / "checkpoint.npz")
+  source = learning.config_from_checkpoint(saved)
+  want = transfer.transfer(saved["weights"], learning.tile_coder(source),
+                           learning.tile_coder(config), SOURCE, TARGET,
+                           transfer.highs(*TARGET, 25.0))
+  tiles = learning.tile_coder(config).tiles(first.state)
+  for f in range(4):
+    np.testing.assert_array_equal(first.q[f], values(want[f], tiles))
+  assert np.abs(np.concatenate(first.q)).max() > 0         # the source's values, not zeros
+  assert json.loads((tmp_path / "config.json").read_text())["init_from"] == str(source_run)
+  assert result["init_from_run_id"] == str(saved["run_id"])
+  # A resume continues from the run's own checkpoint: the source is no longer read.
+  (source_run / "checkpoint.npz").rename(source_run / "moved.npz")
+  try:
+    extended = learning.run(dataclasses.replace(config, hours=0.004), tmp_path, resume=True)
+  finally:
+    (source_run / "moved.npz").rename(source_run / "checkpoint.npz")
+  assert extended["episodes"] > result["episodes"]
+  assert extended["init_from_run_id"] == str(saved["run_id"])
+
+
+def test_an_unset_init_from_leaves_old_runs_identities_unchanged():
+  # The identities of these configs as keepaway-mj wrote them before init_from existed.
+  old = learning.LearnConfig()
+  assert learning.run_identity(old) == "a316776683d329b1"
+  config = learning.LearnConfig(hours=0.05, seed=2, **TARGET_GAME)
+  assert learning.run_identity(config) == "dfc419142dd6fdc3"
+  written = dataclasses.asdict(config)
+  del written["init_from"]                                  # a config.json of those runs
+  assert learning.run_identity(learning.LearnConfig(**written)) == "dfc419142dd6fdc3"
+  assert learning.run_identity(dataclasses.replace(config, init_from="x")) != "dfc419142dd6fdc3"
+
+
+def test_a_missing_folder_is_refused_before_any_work(tmp_path):
+  out = tmp_path / "run"
+  config = learning.LearnConfig(hours=0.01, init_from=str(tmp_path / "nowhere"), **TARGET_GAME)
+  with pytest.raises(ValueError, match="no such run folder"):
+    learning.run(config, out)
+  assert not out.exists()
+
+
+def test_a_damaged_source_is_refused(tmp_path, source_run):
+  damaged = tmp_path / "damaged"
+  damaged.mkdir()
+  (damaged / "checkpoint.npz").write_bytes((source_run / "checkpoint.npz").read_bytes()[:500])
+  config = learning.LearnConfig(hours=0.01, init_from=str(damaged), **TARGET_GAME)
+  with pytest.raises(ValueError, match="corrupt or truncated"):
+    learning.run(config, tmp_path / "run")
+  empty = tmp_path / "empty"
+  empty.mkdir()
+  with pytest.raises(ValueError, match="no checkpoint"):
+    learning.run(dataclasses.replace(config, init_from=str(empty)), tmp_path / "run")
+
+
+def test_a_source_with_other_tilings_is_refused(source_run, tmp_path):
+  config = learning.LearnConfig(hours=0.01, tilings="2005", init_from=str(source_run),
+                                **TARGET_GAME)
+  with pytest.raises(ValueError, match="cannot start this 4v3 run"):
+    learning.run(config, tmp_path)
+
+
+def test_a_source_larger_than_the_target_is_refused(source_run, tmp_path):
+  config = learning.LearnConfig(hours=0.01, keepers=2, takers=1, init_from=str(source_run))
+  with pytest.raises(ValueError, match="at least as large"):
+    learning.run(config, tmp_path)

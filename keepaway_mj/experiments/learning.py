@@ -8,6 +8,10 @@ every few minutes and at the end, always between episodes; the checkpoint holds 
 run's identity and the curve's checksum, so `resume` continues exactly where the
 checkpoint left off, refuses a curve or checkpoint of another run, and the finished
 curve is identical to an uninterrupted run's.  `greedy` evaluates a run's policy.
+
+`init_from` starts a run from another finished run's weights (3v2 onto 4v3, say), mapped
+through `learning.transfer` (Taylor, Stone & Liu 2007); only the start uses them, so a
+resume continues from the run's own checkpoint and needs the source no longer.
 """
 
 import dataclasses
@@ -24,6 +28,7 @@ from keepaway_mj.experiments import curves
 from keepaway_mj.learning import LEARNERS, OPTIONS as LEARNER_OPTIONS
 from keepaway_mj.learning import defaults as learner_defaults
 from keepaway_mj.learning import tilings as tiling_presets
+from keepaway_mj.learning import transfer
 from keepaway_mj.learning.q_learning import COUNTERS
 from keepaway_mj.play.recorders import Curve
 from keepaway_mj.play.runner import Runner
@@ -32,6 +37,9 @@ from keepaway_mj.records.curve import CYCLES_PER_HOUR
 
 # The settings a resume may change: more hours extend a run; checkpoints' spacing is wall time.
 RESUMABLE = ("hours", "checkpoint_minutes")
+# Settings added after runs were checkpointed: unset (None), each stays out of the run's
+# identity, so those runs keep theirs and resume.
+ADDED_LATER = ("init_from",)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -55,6 +63,9 @@ class LearnConfig(TaskConfig):
   checkpoint_minutes: float = option(2.0, "wall minutes between checkpoints", positive=True)
   window: int = option(1000, "episodes in the final mean and the plotted average",
                        positive=True)
+  init_from: str | None = option(None, "start from this finished run's weights, mapped onto "
+                                 "this game (3v2 onto 4v3, say; the tilings must agree)",
+                                 metavar="RUN")
 
   def __post_init__(self):
     if self.learner in LEARNERS:
@@ -80,9 +91,14 @@ def check_hours(hours) -> None:
                      f"got {hours!r}")
 
 
+def tile_coder(config: LearnConfig):
+  """The configured tile coder."""
+  return tiling_presets.preset(config.tilings, config.keepers, config.takers, config.memory)
+
+
 def make_learner(config: LearnConfig, learn: bool = True):
   """The configured learner, over the configured tile coder."""
-  coder = tiling_presets.preset(config.tilings, config.keepers, config.takers, config.memory)
+  coder = tile_coder(config)
   learner = LEARNERS[config.learner]
   settings = {name: getattr(config, name) for name in learner_defaults(learner)}
   return learner(config.keepers, coder, seed=seeding.derive(config.seed, "learner"), learn=learn,
@@ -91,7 +107,8 @@ def make_learner(config: LearnConfig, learn: bool = True):
 
 def run_identity(config: LearnConfig) -> str:
   """What makes a run this run: its config's hash, without the settings a resume may change."""
-  fields = {k: v for k, v in dataclasses.asdict(config).items() if k not in RESUMABLE}
+  fields = {k: v for k, v in dataclasses.asdict(config).items()
+            if k not in RESUMABLE and not (k in ADDED_LATER and v is None)}
   return hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()[:16]
 
 
@@ -127,6 +144,37 @@ def config_from_checkpoint(saved, path="the checkpoint") -> LearnConfig:
   except (TypeError, ValueError) as e:
     raise ValueError(f"{path} holds no valid run config: {e}") from None
   return config
+
+
+def initial_weights(config: LearnConfig) -> tuple:
+  """(the start weights mapped from `config.init_from`'s run, that run's run_id); ValueError
+  saying why the source cannot be used: missing, damaged, unfinished, larger, other tilings."""
+  folder = pathlib.Path(config.init_from)
+  where = f"init_from {config.init_from}"
+  if not folder.is_dir():
+    raise ValueError(f"{where}: no such run folder")
+  try:
+    saved = load_checkpoint(folder / "checkpoint.npz")
+  except ValueError as e:
+    raise ValueError(f"{where}: {e}") from None
+  source = config_from_checkpoint(saved, folder / "checkpoint.npz")
+  trained = int(saved["cycles"]) / CYCLES_PER_HOUR
+  if int(saved["cycles"]) < round(source.hours * CYCLES_PER_HOUR):
+    raise ValueError(f"{where}: the run is unfinished ({trained:.4g} of {source.hours:g} "
+                     f"simulated hours); finish it with learn --resume {config.init_from}")
+  source_coder, target_coder = tile_coder(source), tile_coder(config)
+  weights = saved["weights"]
+  if weights.shape != (source.keepers, source.keepers, source_coder.memory):
+    raise ValueError(f"{where}: its weights have shape {weights.shape}, not its run's")
+  try:
+    mapped = transfer.transfer(weights, source_coder, target_coder,
+                               (source.keepers, source.takers), (config.keepers, config.takers),
+                               transfer.highs(config.keepers, config.takers, config.region))
+  except ValueError as e:
+    raise ValueError(f"{where} ({source.keepers}v{source.takers}, tilings {source.tilings}) "
+                     f"cannot start this {config.keepers}v{config.takers} run (tilings "
+                     f"{config.tilings}): {e}") from None
+  return mapped, str(saved["run_id"]) if "run_id" in saved else None
 
 
 def rerun_views(recording, config: LearnConfig, every: int, curve: bool = True) -> list:
@@ -168,10 +216,13 @@ def run(config: LearnConfig | None, out, resume: bool = False, progress=None,
     config.check()
   if resume and not (out / "checkpoint.npz").is_file():
     raise ValueError(f"no checkpoint at {out / 'checkpoint.npz'}")
+  initial = None
   if not resume:
+    if config.init_from is not None:
+      initial = initial_weights(config)
     paths.check_folder(out, "the run's folder")
   with runs.locked(out):
-    return _run(config, out, resume, progress, interrupt_after, checkpoint_every_episodes,
+    return _run(config, out, resume, initial, progress, interrupt_after, checkpoint_every_episodes,
                 recorders, stop)
 
 
@@ -214,8 +265,8 @@ def _resume(out, config):
   return saved, config, rows
 
 
-def _run(config, out, resume, progress, interrupt_after, checkpoint_every_episodes, recorders,
-         stop) -> dict:
+def _run(config, out, resume, initial, progress, interrupt_after, checkpoint_every_episodes,
+         recorders, stop) -> dict:
   if resume:
     saved, config, rows = _resume(out, config)
   elif (out / "checkpoint.npz").exists():
@@ -235,6 +286,11 @@ def _run(config, out, resume, progress, interrupt_after, checkpoint_every_episod
     runner.episode, runner.total_cycles = int(saved["episodes"]), int(saved["cycles"])
     played = Curve(rows)
     wall_before = float(saved["wall_s"])
+    source_run_id = str(saved["source_run_id"]) if "source_run_id" in saved else None
+  elif initial is not None:
+    learner.weights[...], source_run_id = initial
+  else:
+    source_run_id = None
   atomic.write_json(out / "config.json", dataclasses.asdict(config))
   runner.recorders.append(played)
   target = round(config.hours * CYCLES_PER_HOUR)
@@ -250,7 +306,8 @@ def _run(config, out, resume, progress, interrupt_after, checkpoint_every_episod
                     learner_kind=config.learner, learner_state=learner.state(),
                     run_id=run_identity(config), curve_sha256=curve.digest(text),
                     task_state=env.task.state(), episodes=runner.episode,
-                    cycles=runner.total_cycles, wall_s=wall_before + time.perf_counter() - start)
+                    cycles=runner.total_cycles, wall_s=wall_before + time.perf_counter() - start,
+                    source_run_id=source_run_id)
 
   if progress is not None:
     progress.update(runner.total_cycles / CYCLES_PER_HOUR)
@@ -278,6 +335,8 @@ def _run(config, out, resume, progress, interrupt_after, checkpoint_every_episod
   else:     # resumed when already finished: keep the speed it was measured at
     rate = previous_rate(out, runner.total_cycles, wall_before)
   result = summary(config, played.rows, learner, wall, rate, compile_s)
+  if config.init_from is not None:
+    result["init_from_run_id"] = source_run_id
   atomic.write_json(out / "summary.json", result)
   curves.plot_curve(played.rows, out / "learning_curve.png", config.window,
              f"{config.learner}-learning, α={config.alpha:g}, ε={config.epsilon:g}, "

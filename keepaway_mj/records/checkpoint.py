@@ -2,6 +2,7 @@
 
 Plain arrays, no pickle.  Version 3 adds the run's identity and its curve's checksum;
 a version 2 checkpoint (the server game) can be read, and so evaluated, but not resumed.
+A run started from another's weights also holds `source_run_id`, that run's identity.
 `load` checks the file's form; what its config means is the run's to check.
 """
 
@@ -24,9 +25,10 @@ JSON_ARRAYS = ("config", "learner_random", "task_random")
 
 
 def save(path, *, config: str, learner_kind: str, learner_state: dict, run_id: str,
-         curve_sha256: str, task_state: dict, episodes: int, cycles: int, wall_s: float) -> None:
+         curve_sha256: str, task_state: dict, episodes: int, cycles: int, wall_s: float,
+         source_run_id: str | None = None) -> None:
   """Writes the checkpoint atomically; `config` is the run's config as JSON, `task_state` the
-  task's `state()`."""
+  task's `state()`, `source_run_id` the identity of the run whose weights started it."""
   arrays = dict(learner_state)
   arrays.update(version=np.array(VERSION), config=np.array(config),
                 learner_kind=np.array(learner_kind), run_id=np.array(run_id),
@@ -35,6 +37,8 @@ def save(path, *, config: str, learner_kind: str, learner_state: dict, run_id: s
                 # The coach carries the players' headings and necks over to the next episode.
                 headings=task_state["headings"], necks=task_state["necks"],
                 episodes=np.array(episodes), cycles=np.array(cycles), wall_s=np.array(wall_s))
+  if source_run_id is not None:
+    arrays["source_run_id"] = np.array(source_run_id)
   with atomic.replacing(path, "wb") as f:
     np.savez_compressed(f, **arrays)
 

@@ -1,0 +1,156 @@
+"""Transfer 3v2 → 4v3 (Taylor, Stone & Liu 2007): simulated hours to a threshold, with and without.
+
+  python benchmarks/bench_transfer.py --threshold-from results/benchmarks-4v3/benchmarks.json \
+      [--seeds 0 1 2] [--source-hours 3] [--target-hours 10] [--window 500] [--out results/transfer]
+
+For each seed: a 3v2 run (20 m) of `--source-hours`, then two 4v3 runs (25 m) of
+`--target-hours`, one from scratch and one started from that 3v2 run (`learn --init-from`).
+Each run's time to threshold is the simulated hours at which the mean of its last `window`
+episodes first reaches the threshold: the hand-coded (2001) policy's mean in the benchmarks
+file given (`train.py benchmarks --keepers 4 --takers 3 --region 25`).  With transfer it is
+also given counting the 3v2 hours, as Taylor et al. count it.  Writes into `--out` the runs'
+folders, `table.md` (per seed and mean ± 95% interval over seeds), `transfer.png` and
+`measurement.json` (every number, with the CPU and wall seconds each run took).  A run
+already finished there is read back, not rerun.
+"""
+
+import argparse
+import dataclasses
+import json
+import math
+import pathlib
+import time
+
+import numpy as np
+
+from keepaway_mj import atomic
+from keepaway_mj.configs import flag_type
+from keepaway_mj.experiments import curves, learning, statistics
+from keepaway_mj.records import curve
+
+SOURCE = dict(keepers=3, takers=2, region=20.0)
+TARGET = dict(keepers=4, takers=3, region=25.0)
+KINDS = ("scratch", "transfer")
+LABELS = {"scratch": "4v3 from scratch", "transfer": "4v3 from the 3v2 weights (transfer)"}
+
+
+def parse(argv=None) -> argparse.Namespace:
+  p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+  p.add_argument("--threshold-from", required=True, metavar="BENCHMARKS.json",
+                 help="a 4v3 benchmarks.json: its hand-coded (2001) mean is the threshold")
+  p.add_argument("--seeds", type=flag_type(int, positive=False), nargs="+", default=[0, 1, 2])
+  p.add_argument("--source-hours", type=flag_type(float), default=3.0, help="3v2 hours")
+  p.add_argument("--target-hours", type=flag_type(float), default=10.0, help="4v3 hours")
+  p.add_argument("--window", type=flag_type(int), default=500, help="episodes averaged")
+  p.add_argument("--out", default="results/transfer", help="the results folder")
+  return p.parse_args(argv)
+
+
+def learn(config: learning.LearnConfig, out: pathlib.Path) -> dict:
+  """Runs `config` into `out` (or reads it back if finished there); its rows and its cost."""
+  cpu, wall = time.process_time(), time.perf_counter()
+  learning.run(config, out, resume=(out / "checkpoint.npz").is_file())
+  return {"rows": curve.read(out / "curve.csv"), "cpu_s": time.process_time() - cpu,
+          "wall_s": time.perf_counter() - wall}
+
+
+def hours_to(rows, threshold: float, window: int) -> float:
+  """Simulated hours when the mean of the last `window` episodes first reaches `threshold`."""
+  hours, mean = curves.moving_average(rows, min(window, len(rows)))
+  reached = np.flatnonzero(mean >= threshold)
+  return float(hours[reached[0]]) if len(reached) else math.nan
+
+
+def cell(values) -> str:
+  """Mean ± 95% interval over seeds, or how many seeds never reached the threshold."""
+  missed = sum(math.isnan(v) for v in values)
+  if missed:
+    return f"not reached by {missed} of {len(values)}"
+  return statistics.format_interval(*statistics.mean_interval(values), unit=" h", digits=1)
+
+
+def table(results: dict, args, threshold: float) -> str:
+  """The markdown table: per seed, then the mean ± 95% interval over seeds."""
+  hour = lambda h: "not reached" if math.isnan(h) else f"{h:.1f}"
+  lines = [f"| seed | from scratch: hours to {threshold:.2f} s | with transfer: 4v3 hours | "
+           f"with transfer: 4v3 + {args.source_hours:g} h of 3v2 | 3v2 final mean | "
+           "from scratch: final mean | with transfer: final mean |",
+           "|---|---|---|---|---|---|---|"]
+  column = {k: [results[s][k] for s in args.seeds] for k in
+            ("scratch_h", "transfer_h", "transfer_total_h", "source_final_s",
+             "scratch_final_s", "transfer_final_s")}
+  for s in args.seeds:
+    r = results[s]
+    lines.append(f"| {s} | {hour(r['scratch_h'])} | {hour(r['transfer_h'])} | "
+                 f"{hour(r['transfer_total_h'])} | {r['source_final_s']:.2f} s | "
+                 f"{r['scratch_final_s']:.2f} s | {r['transfer_final_s']:.2f} s |")
+  seconds = lambda v: statistics.format_interval(*statistics.mean_interval(v))
+  lines.append(f"| mean ± 95% | {cell(column['scratch_h'])} | {cell(column['transfer_h'])} | "
+               f"{cell(column['transfer_total_h'])} | {seconds(column['source_final_s'])} | "
+               f"{seconds(column['scratch_final_s'])} | {seconds(column['transfer_final_s'])} |")
+  return "\n".join(lines) + "\n"
+
+
+def figure(rows: dict, args, threshold: float, path) -> None:
+  """Both 4v3 curves' moving averages over seeds, with 95% bands, and the threshold."""
+  import matplotlib
+  matplotlib.use("Agg")
+  import matplotlib.pyplot as plt
+  grid = np.linspace(0.0, args.target_hours, 400)
+  fig, ax = plt.subplots(figsize=(7.5, 4.5))
+  for kind, color in zip(KINDS, ("tab:blue", "tab:orange")):
+    mean, half = statistics.band([curves.smoothed(r, args.window, grid) for r in rows[kind]], grid)
+    ax.plot(grid, mean, color=color, label=LABELS[kind])
+    ax.fill_between(grid, mean - half, mean + half, color=color, alpha=0.25, linewidth=0)
+    if kind == "transfer":
+      ax.plot(grid + args.source_hours, mean, color=color, linestyle="--",
+              label=f"the same, counting the {args.source_hours:g} h of 3v2 training")
+  ax.axhline(threshold, color="black", linestyle=":",
+             label=f"hand-coded (2001) policy in 4v3: {threshold:.2f} s")
+  ax.set_xlim(0.0, args.target_hours + args.source_hours)
+  ax.set_xlabel("training time (simulated hours)")
+  ax.set_ylabel(f"episode length (s), mean of the last {args.window} episodes")
+  ax.set_title(f"4 vs 3 keepaway (25 m): Q-learning with and without transfer from 3 vs 2\n"
+               f"mean over {len(args.seeds)} seeds, 95% bands", fontsize=10)
+  ax.legend(fontsize=8, loc="lower right")
+  ax.grid(alpha=0.3)
+  fig.tight_layout()
+  atomic.save_figure(fig, path, dpi=150)
+  plt.close(fig)
+
+
+def main(argv=None) -> None:
+  args = parse(argv)
+  threshold = float(json.loads(pathlib.Path(args.threshold_from).read_text())["hand"]["mean_s"])
+  out = pathlib.Path(args.out)
+  results, rows, cost = {}, {k: [] for k in KINDS}, {}
+  for seed in args.seeds:
+    base = learning.LearnConfig(seed=seed, window=args.window)
+    source_dir = out / f"3v2-seed{seed}"
+    runs = {"source": learn(dataclasses.replace(base, hours=args.source_hours, **SOURCE),
+                            source_dir)}
+    target = dataclasses.replace(base, hours=args.target_hours, **TARGET)
+    runs["scratch"] = learn(target, out / f"4v3-scratch-seed{seed}")
+    runs["transfer"] = learn(dataclasses.replace(target, init_from=str(source_dir)),
+                             out / f"4v3-transfer-seed{seed}")
+    final = {k: float(np.mean([r[2] for r in v["rows"][-args.window:]])) for k, v in runs.items()}
+    results[seed] = {"scratch_h": hours_to(runs["scratch"]["rows"], threshold, args.window),
+                     "transfer_h": hours_to(runs["transfer"]["rows"], threshold, args.window),
+                     "source_final_s": final["source"], "scratch_final_s": final["scratch"],
+                     "transfer_final_s": final["transfer"]}
+    results[seed]["transfer_total_h"] = results[seed]["transfer_h"] + args.source_hours
+    for k in KINDS:
+      rows[k].append(runs[k]["rows"])
+    cost[seed] = {k: {"cpu_s": round(v["cpu_s"], 1), "wall_s": round(v["wall_s"], 1),
+                      "episodes": len(v["rows"])} for k, v in runs.items()}
+    print(f"seed {seed}: {results[seed]} {cost[seed]}", flush=True)
+  text = table(results, args, threshold)
+  atomic.write_text(out / "table.md", text)
+  figure(rows, args, threshold, out / "transfer.png")
+  atomic.write_json(out / "measurement.json", {"threshold_s": threshold, "args": vars(args),
+                                               "results": results, "cost": cost})
+  print(text)
+
+
+if __name__ == "__main__":
+  main()

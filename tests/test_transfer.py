@@ -169,3 +169,13 @@ def test_a_source_larger_than_the_target_is_refused(source_run, tmp_path):
   config = learning.LearnConfig(hours=0.01, keepers=2, takers=1, init_from=str(source_run))
   with pytest.raises(ValueError, match="at least as large"):
     learning.run(config, tmp_path)
+
+
+def test_an_unfinished_source_is_refused(tmp_path):
+  source = tmp_path / "source"
+  with pytest.raises(KeyboardInterrupt):
+    learning.run(learning.LearnConfig(hours=0.05, seed=1), source, interrupt_after=2,
+                 checkpoint_every_episodes=1)
+  config = learning.LearnConfig(hours=0.01, init_from=str(source), **TARGET_GAME)
+  with pytest.raises(ValueError, match="unfinished"):
+    learning.run(config, tmp_path / "run")

@@ -8,10 +8,11 @@ For each seed: a 3v2 run (20 m) of `--source-hours`, then two 4v3 runs (25 m) of
 Each run's time to threshold is the simulated hours at which the mean of its last `window`
 episodes first reaches the threshold: the hand-coded (2001) policy's mean in the benchmarks
 file given (`train.py benchmarks --keepers 4 --takers 3 --region 25`).  With transfer it is
-also given counting the 3v2 hours, as Taylor et al. count it.  Writes into `--out` the runs'
+also given counting the 3v2 hours, as Taylor et al. count it, beside the mean of the first
+`window` episodes (the start transfer gives) and of the last.  Writes into `--out` the runs'
 folders, `table.md` (per seed and mean ± 95% interval over seeds), `transfer.png` and
-`measurement.json` (every number, with the CPU and wall seconds each run took).  A run
-already finished there is read back, not rerun.
+`measurement.json` (every number, and the CPU and wall seconds each run took in this call).  A run
+already finished there is read back, not rerun (`read_back` in its cost).
 """
 
 import argparse
@@ -47,11 +48,12 @@ def parse(argv=None) -> argparse.Namespace:
 
 
 def learn(config: learning.LearnConfig, out: pathlib.Path) -> dict:
-  """Runs `config` into `out` (or reads it back if finished there); its rows and its cost."""
+  """Runs `config` into `out` (or reads it back if finished there); its rows and its cost here."""
   cpu, wall = time.process_time(), time.perf_counter()
+  read_back = (out / "summary.json").is_file()
   learning.run(config, out, resume=(out / "checkpoint.npz").is_file())
-  return {"rows": curve.read(out / "curve.csv"), "cpu_s": time.process_time() - cpu,
-          "wall_s": time.perf_counter() - wall}
+  return {"rows": curve.read(out / "curve.csv"), "read_back": read_back,
+          "cpu_s": time.process_time() - cpu, "wall_s": time.perf_counter() - wall}
 
 
 def hours_to(rows, threshold: float, window: int) -> float:
@@ -72,22 +74,22 @@ def cell(values) -> str:
 def table(results: dict, args, threshold: float) -> str:
   """The markdown table: per seed, then the mean ± 95% interval over seeds."""
   hour = lambda h: "not reached" if math.isnan(h) else f"{h:.1f}"
-  lines = [f"| seed | from scratch: hours to {threshold:.2f} s | with transfer: 4v3 hours | "
-           f"with transfer: 4v3 + {args.source_hours:g} h of 3v2 | 3v2 final mean | "
-           "from scratch: final mean | with transfer: final mean |",
-           "|---|---|---|---|---|---|---|"]
-  column = {k: [results[s][k] for s in args.seeds] for k in
-            ("scratch_h", "transfer_h", "transfer_total_h", "source_final_s",
-             "scratch_final_s", "transfer_final_s")}
+  w = args.window
+  lines = [f"| seed | hours to {threshold:.2f} s: from scratch | with transfer: 4v3 hours | "
+           f"with transfer: 4v3 + {args.source_hours:g} h of 3v2 | first {w} episodes: from "
+           f"scratch | with transfer | last {w}: 3v2 | last {w}: from scratch | with transfer |",
+           "|---|---|---|---|---|---|---|---|---|"]
+  hours_keys = ("scratch_h", "transfer_h", "transfer_total_h")
+  seconds_keys = ("scratch_first_s", "transfer_first_s", "source_final_s", "scratch_final_s",
+                  "transfer_final_s")
   for s in args.seeds:
     r = results[s]
-    lines.append(f"| {s} | {hour(r['scratch_h'])} | {hour(r['transfer_h'])} | "
-                 f"{hour(r['transfer_total_h'])} | {r['source_final_s']:.2f} s | "
-                 f"{r['scratch_final_s']:.2f} s | {r['transfer_final_s']:.2f} s |")
+    lines.append(f"| {s} | " + " | ".join([hour(r[k]) for k in hours_keys] +
+                                         [f"{r[k]:.2f} s" for k in seconds_keys]) + " |")
   seconds = lambda v: statistics.format_interval(*statistics.mean_interval(v))
-  lines.append(f"| mean ± 95% | {cell(column['scratch_h'])} | {cell(column['transfer_h'])} | "
-               f"{cell(column['transfer_total_h'])} | {seconds(column['source_final_s'])} | "
-               f"{seconds(column['scratch_final_s'])} | {seconds(column['transfer_final_s'])} |")
+  over = lambda k: [results[s][k] for s in args.seeds]
+  lines.append("| mean ± 95% | " + " | ".join([cell(over(k)) for k in hours_keys] +
+                                              [seconds(over(k)) for k in seconds_keys]) + " |")
   return "\n".join(lines) + "\n"
 
 
@@ -133,16 +135,21 @@ def main(argv=None) -> None:
     runs["scratch"] = learn(target, out / f"4v3-scratch-seed{seed}")
     runs["transfer"] = learn(dataclasses.replace(target, init_from=str(source_dir)),
                              out / f"4v3-transfer-seed{seed}")
-    final = {k: float(np.mean([r[2] for r in v["rows"][-args.window:]])) for k, v in runs.items()}
+    mean = lambda kind, part: float(np.mean([r[2] for r in runs[kind]["rows"][part]]))
+    last, first = slice(-args.window, None), slice(None, args.window)
     results[seed] = {"scratch_h": hours_to(runs["scratch"]["rows"], threshold, args.window),
                      "transfer_h": hours_to(runs["transfer"]["rows"], threshold, args.window),
-                     "source_final_s": final["source"], "scratch_final_s": final["scratch"],
-                     "transfer_final_s": final["transfer"]}
+                     "scratch_first_s": mean("scratch", first),
+                     "transfer_first_s": mean("transfer", first),
+                     "source_final_s": mean("source", last),
+                     "scratch_final_s": mean("scratch", last),
+                     "transfer_final_s": mean("transfer", last)}
     results[seed]["transfer_total_h"] = results[seed]["transfer_h"] + args.source_hours
     for k in KINDS:
       rows[k].append(runs[k]["rows"])
-    cost[seed] = {k: {"cpu_s": round(v["cpu_s"], 1), "wall_s": round(v["wall_s"], 1),
-                      "episodes": len(v["rows"])} for k, v in runs.items()}
+    cost[seed] = {k: {"episodes": len(v["rows"]), "read_back": v["read_back"],
+                      "cpu_s": round(v["cpu_s"], 1), "wall_s": round(v["wall_s"], 1)}
+                  for k, v in runs.items()}
     print(f"seed {seed}: {results[seed]} {cost[seed]}", flush=True)
   text = table(results, args, threshold)
   atomic.write_text(out / "table.md", text)

@@ -1,4 +1,4 @@
-"""Transfer 3v2 → 4v3 (Taylor, Stone & Liu 2007): simulated hours to a threshold, with and without.
+"""Transfer 3v2 → 4v3 (Taylor, Stone & Liu 2007): hours to a threshold, with and without.
 
   python benchmarks/bench_transfer.py --threshold-from results/benchmarks-4v3/benchmarks.json \
       [--seeds 0 1 2] [--source-hours 3] [--target-hours 10] [--window 500] [--out results/transfer]

@@ -10,6 +10,7 @@ command the framework's sent, and the kicks and turns must match.  The threshold
 little below what the replay of 400 such episodes measures (README).
 """
 
+import json
 import pathlib
 import subprocess
 import sys
@@ -17,14 +18,22 @@ import sys
 import numpy as np
 import pytest
 
+from keepaway_mj.decisions import pass_evaluation
 from keepaway_mj.experiments import server_replay
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 EXTRACT = ROOT / "tests" / "data" / "server_fullstate_hand2005.npz"
+# The physics in `params` under which the thresholds were measured: the server's, as shipped.
+PHYSICS = ROOT / "tests" / "data" / "server_fullstate_hand2005.physics.json"
 
 
 @pytest.fixture(scope="module")
 def replayed():
+  # The server played the extract by its physics: with other physics in `params` our players
+  # foresee another game than its players did, and there is nothing to compare.
+  changes = pass_evaluation.physics_changes(json.loads(PHYSICS.read_text()))
+  if changes:
+    pytest.skip("params are not the physics the server's game was played by: " + "; ".join(changes))
   return server_replay.replay(server_replay.load(EXTRACT), "hand-2005")
 
 

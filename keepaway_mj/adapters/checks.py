@@ -34,3 +34,16 @@ def check_seed(seed) -> int | None:
   if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, numbers.Integral) or seed < 0:
     raise ValueError(f"seed must be a non-negative integer or None, got {seed!r}")
   return int(seed)
+
+
+def check_decision(action, keepers: int, who: str = "") -> int:
+  """The decision as an int; ValueError unless an integer 0 (hold) .. keepers − 1 (pass to the
+  k-th nearest teammate): a Python or numpy integer, or a 0-d integer array (not a masked one)."""
+  if type(action) is np.ndarray and action.shape == () and np.issubdtype(action.dtype, np.integer):
+    action = action.item()
+  if isinstance(action, (bool, np.bool_)) or not isinstance(action, numbers.Integral) or not (
+      0 <= action < keepers):
+    raise ValueError(f"{who}an action must be an integer in [0, {keepers - 1}] (0 = hold, k = pass "
+                     f"to the k-th nearest teammate), got {action!r} of type "
+                     f"{type(action).__name__}")
+  return int(action)

@@ -22,10 +22,9 @@ Rendering: render_mode="rgb_array" gives the field through the overhead camera
 """
 
 import gymnasium
-import numpy as np
 
 from keepaway_mj import params
-from keepaway_mj.adapters.checks import check_render_mode, check_seed
+from keepaway_mj.adapters.checks import check_decision, check_render_mode, check_seed
 from keepaway_mj.adapters.decision_game import DecisionGame
 from keepaway_mj.play.game import Game
 from keepaway_mj.views import frames
@@ -68,16 +67,8 @@ class KeepawayEnv(gymnasium.Env):
   def step(self, action):
     if not self._play.playing:
       raise RuntimeError("call reset() before step()")
-    if isinstance(action, (bool, np.bool_)) or not (
-        isinstance(action, (int, np.integer)) or (type(action) is np.ndarray    # not masked
-                                                  and action.shape == ()
-                                                  and np.issubdtype(action.dtype, np.integer))):
-      raise ValueError(f"action must be an integer in [0, {self.keepers - 1}], got {action!r} "
-                       f"of type {type(action).__name__}")
-    if not self.action_space.contains(int(action)):
-      raise ValueError(f"action must be in [0, {self.keepers - 1}] (0 = hold, k = pass to the "
-                       f"k-th nearest teammate), got {int(action)}")
-    after = self._play.send(int(action))
+    action = check_decision(action, self.keepers)
+    after = self._play.send(action)
     if after is None:
       reason, cycle = self._play.end.reason, self._play.cycle
       reward = (cycle - self._cycle) * params.TIMING.cycle_s

@@ -38,15 +38,13 @@ Version history: v0, the first.
 """
 
 import functools
-import numbers
 
 import gymnasium
-import numpy as np
 from pettingzoo import ParallelEnv
 from pettingzoo.utils.conversions import parallel_to_aec
 
 from keepaway_mj import params
-from keepaway_mj.adapters.checks import check_agents, check_render_mode, check_seed
+from keepaway_mj.adapters.checks import check_agents, check_decision, check_render_mode, check_seed
 from keepaway_mj.adapters.decision_game import DecisionGame
 from keepaway_mj.play.game import Game
 from keepaway_mj.views import frames
@@ -106,13 +104,7 @@ class KeepersParallelEnv(ParallelEnv):
     """ValueError naming what is wrong with `actions`, before any is carried out."""
     check_agents(actions, self.agents, "each step")
     for agent in self.agents:
-      a = actions[agent]
-      a = a.item() if type(a) is np.ndarray and a.shape == () else a    # a masked one is refused
-      if isinstance(a, (bool, np.bool_)) or not isinstance(a, numbers.Integral) or not (
-          0 <= a < self._game.keepers):
-        raise ValueError(f"{agent}: an action must be an integer 0 (hold) .. "
-                         f"{self._game.keepers - 1} (pass to the k-th nearest teammate), "
-                         f"got {actions[agent]!r}")
+      check_decision(actions[agent], self._game.keepers, f"{agent}: ")
 
   def step(self, actions):
     if not self.agents:

@@ -1,4 +1,4 @@
-"""The standard tools on our envs: the README's tested commands, and frames where OpenGL works.
+"""The standard tools on our envs: the README's and docs' tested commands, and frames where OpenGL works.
 
 The tests run with MUJOCO_GL=disable, so whatever renders runs in a subprocess with
 MUJOCO_GL=egl (or osmesa), and is skipped where neither can start.
@@ -15,8 +15,10 @@ import numpy as np
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-BLOCKS = dict(re.findall(r"<!-- test: (\w+) -->\n```python\n(.*?)```",
-                         (ROOT / "README.md").read_text(), re.S))
+DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
+TESTED = r"<!-- test: (\w+) -->\n```python\n(.*?)```"
+FOUND = [(name, code, path) for path in DOCS for name, code in re.findall(TESTED, path.read_text(), re.S)]
+BLOCKS = {name: code for name, code, _ in FOUND}
 
 
 def needs(module: str) -> None:
@@ -25,13 +27,13 @@ def needs(module: str) -> None:
 
 
 def run_block(name: str, *replace: tuple[str, str]) -> dict:
-  """Runs the README's block `name` (with `replace` pairs applied) here; returns its globals."""
+  """Runs the docs' block `name` (with `replace` pairs applied) here; returns its globals."""
   code = BLOCKS[name]
   for old, new in replace:
     assert old in code
     code = code.replace(old, new)
   scope = {"__name__": f"readme_{name}"}
-  exec(compile(code, f"README.md[{name}]", "exec"), scope)
+  exec(compile(code, f"docs[{name}]", "exec"), scope)
   return scope
 
 
@@ -52,8 +54,19 @@ def gl(tmp_path_factory):
   pytest.skip("no OpenGL renderer starts here with MUJOCO_GL=egl or osmesa")
 
 
-def test_the_readme_shows_every_standard_tool():
-  assert set(BLOCKS) == {"vector", "sb3", "sb3_gymnasium", "record_video", "supersuit", "keepers"}
+def test_the_docs_show_every_standard_tool_once():
+  assert len(FOUND) == len(BLOCKS), "two tested blocks share a name"
+  assert set(BLOCKS) == {"vector", "sb3", "sb3_gymnasium", "record_video", "supersuit", "keepers",
+                         "quick_gymnasium"}
+
+
+def test_readme_quick_start_plays_an_episode(capsys):
+  scope = run_block("quick_gymnasium")
+  info = scope["info"]
+  assert info["end_reason"] in ("taken", "out") and scope["done"]
+  # The rewards add up to the episode's simulated time from the first decision on.
+  assert 0 < scope["total"] <= info["cycles"] * 0.1 + 1e-9
+  assert capsys.readouterr().out.strip().endswith(f"ended {info['end_reason']}")
 
 
 @pytest.mark.parametrize("mode", ["async", "sync"])

@@ -568,8 +568,8 @@ def test_p_values_are_printed_at_the_resolution_of_the_bootstrap(p, text):
   assert pe.format_p(p) == text
 
 
-def test_the_readme_documents_collection_json():
-  readme = (ROOT / "README.md").read_text()
-  at = readme.index("collection.json")
+def test_the_docs_document_collection_json():
+  page = (ROOT / "docs" / "results" / "policy_evaluation.md").read_text()
+  at = page.index("collection.json")
   for key in pe.COLLECTION_KEYS:
-    assert f"`{key}`" in readme[at:at + 800], key
+    assert f"`{key}`" in page[at:at + 800], key

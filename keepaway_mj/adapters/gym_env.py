@@ -1,24 +1,8 @@
 """The paper's decision problem (the SMDP of decision steps) as a gymnasium environment.
 
-Each `step` carries out one decision of the forward with the ball; the other players,
-and the other forwards' moves, are played by the skills until the next decision step of
-any forward or the episode's end.  The runner's episode loop does the playing: this
-adapter only answers its decision requests.
-
-Observation: the deciding forward's 4K + 2T − 3 state variables (distances in metres,
-then angles in degrees), clipped to [0, 2·region] for distances and [0, 180] for angles;
-`observation_names` names them in order ("dist(K1,C)", "dist(K1,K2)", ...).  At the
-episode's end it is the last deciding forward's, from its view of the final state.
-Action: Discrete(K): 0 = HoldBall, k = PassBall to the k-th nearest teammate.
-Reward: the simulated seconds until the next decision or the end, so an episode's
-rewards add up to its duration after the first decision.
-Ending: terminated when the ball is taken or out, truncated at the time limit.
-Info: `forward` (int: the deciding forward, at the end the last one that decided),
-`cycles` (int, since the episode began) and `end_reason` (str: "" during play, then
-"taken", "out" or "time").  Each key keeps its type, as vector envs need.
-The takers play `takers_strategy` (a name in `keepaway_mj.skills.taker.TAKERS`).
-Rendering: render_mode="rgb_array" gives the field through the overhead camera
-(needs MUJOCO_GL=egl or osmesa; see `keepaway_mj.views.frames`).
+The runner's episode loop does the playing: this adapter only answers its decision
+requests.  `KeepawayEnv`'s docstring is the env card (docs/envs/gymnasium.md is made from it
+by scripts/env_cards.py).
 """
 
 import gymnasium
@@ -31,7 +15,81 @@ from keepaway_mj.views import frames
 
 
 class KeepawayEnv(gymnasium.Env):
-  """Keepaway at the paper's decision level."""
+  """Keepaway at the paper's decision level: `gymnasium.make("keepaway_mj/Keepaway-v0")`.
+
+  ## Description
+
+  K keepers keep the ball from T takers in a square region, under the soccer server's rules
+  (Stone, Sutton & Singh 2001). Each `step` is one decision of the keeper with the ball (the
+  paper's decision step): hold it or pass it. The framework's skills play everyone else, and
+  that keeper's moves, until the next decision step of any keeper or the episode's end.
+  `import keepaway_mj` registers the id; `gymnasium.make("keepaway_mj:keepaway_mj/Keepaway-v0")`
+  works without the import.
+
+  ## Action space
+
+  `Discrete(K)`: 0 = HoldBall, k = PassBall to the k-th nearest teammate (1 ≤ k < K). Anything
+  else (a float, a bool, a string, an array, a number out of range) raises `ValueError`.
+
+  ## Observation space
+
+  `Box(4K + 2T − 3,)` of float64: the deciding keeper's state variables from its own beliefs,
+  distances in [0, 2·region] m, then angles in [0, 180]°. `env.unwrapped.observation_names`
+  names them in order. For 3v2 (K1 the keeper with the ball, K2, K3 its teammates and T1, T2
+  the takers by distance to K1, C the region's centre):
+
+  | index | variable | | index | variable |
+  |---|---|---|---|---|
+  | 0 | dist(K1,C) | | 7 | dist(T1,C) |
+  | 1 | dist(K1,K2) | | 8 | dist(T2,C) |
+  | 2 | dist(K1,K3) | | 9 | min_dist(K2,T) |
+  | 3 | dist(K1,T1) | | 10 | min_dist(K3,T) |
+  | 4 | dist(K1,T2) | | 11 | min_ang(K2,K1,T) |
+  | 5 | dist(K2,C) | | 12 | min_ang(K3,K1,T) |
+  | 6 | dist(K3,C) | | | |
+
+  The last step's observation is the last deciding keeper's view of the final state.
+
+  ## Rewards
+
+  The simulated seconds until the next decision (or the end), so an episode's rewards add up
+  to its duration from the first decision on: the SMDP reward of the paper's learners.
+
+  ## Episode end
+
+  - `terminated` when the ball is taken (the referee's count of cycles with a taker within
+    kicking range of the ball, and no keeper, reaches 4) or leaves the region;
+  - `truncated` at `time_limit` (none by default, as in the paper).
+
+  `info` has `forward` (int: the deciding keeper; at the end, the last one that decided),
+  `cycles` (int, since the episode began) and `end_reason` (str: `""` during play, then
+  `"taken"`, `"out"` or `"time"`); each key keeps its type, as vector envs need.
+  `reset(seed=...)` reproduces an episode exactly. A game in which no keeper ever reaches the
+  ball (a time limit of one cycle, say) makes `reset` raise `ValueError` after 100 such
+  episodes in a row rather than loop forever.
+
+  ## Arguments
+
+  | argument | default | meaning |
+  |---|---|---|
+  | `keepers`, `takers` | 3, 2 | K (2–11) and T (1–11) |
+  | `region` | 20 | the square's side in metres (8–200) |
+  | `vision` | `"full"` | `"full"` (exact, every cycle), `"quantised"` (the framework's 360° server sees, every 150 ms) or `"limited"` (the server's 90° cone) |
+  | `noise` | True | the server's movement and turn noise |
+  | `time_limit` | inf | seconds; the end is a truncation |
+  | `takers_strategy` | `"framework-2005"` | a name in `keepaway_mj.skills.taker.TAKERS` (`"paper-2001"`: both takers go to the ball) |
+  | `render_mode` | None | `"rgb_array"`: `render()` gives the field through the overhead camera, 480×480 RGB |
+
+  Making the env never needs OpenGL. Rendering needs the backend `import keepaway_mj` picks
+  on a headless machine (EGL, else OSMesa) or the `MUJOCO_GL` you set; without one, `render()`
+  raises `RuntimeError` saying what to set. `gymnasium.utils.env_checker.check_env` passes on
+  3v2, 2v1 on 8 m, 4v3, 5v4 and 11v11 on 8 m, and with its render check on a headless machine
+  (tested).
+
+  ## Version history
+
+  - v0: the first release (keepaway-mj 0.1.0); unchanged in 0.2.0.
+  """
 
   metadata = {"render_modes": ["rgb_array"], "render_fps": frames.FPS}
 

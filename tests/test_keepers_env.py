@@ -140,8 +140,15 @@ def test_supersuits_vector_wrappers_take_it():
     obs, rewards, *_ = vec.step(np.zeros(6, np.int64))
     played += rewards.sum()
   assert played > 0 and np.isfinite(obs).all()
-  norm = ss.normalize_obs_v0(KeepersParallelEnv())          # finite bounds: it can scale them
-  assert all(0.0 <= o.min() and o.max() <= 1.0 for o in norm.reset(seed=0)[0].values())
+  for vision in ("full", "limited", "quantised"):
+    norm = ss.normalize_obs_v0(KeepersParallelEnv(vision=vision))   # finite bounds: it scales them
+    obs, _ = norm.reset(seed=0)
+    steps = 0
+    while norm.agents:          # every observation of an episode, the clipped ones too
+      assert all(0.0 <= o.min() and o.max() <= 1.0 for o in obs.values())
+      obs, *_ = norm.step(dict.fromkeys(norm.agents, 1))
+      steps += 1
+    assert steps > 1 and all(0.0 <= o.min() and o.max() <= 1.0 for o in obs.values())
 
 
 def test_the_example_learns_the_very_run_of_learn_with_the_same_seed(tmp_path):

@@ -47,3 +47,37 @@ def check_decision(action, keepers: int, who: str = "") -> int:
                      f"to the k-th nearest teammate), got {action!r} of type "
                      f"{type(action).__name__}")
   return int(action)
+
+
+def check_flat_action(action, names: tuple, who: str = "") -> np.ndarray:
+  """The flat action as a float64 array; ValueError unless an array-like of real numbers of
+  shape (len(names),), each finite and in [-1, 1] (`names` name the entries, for the message)."""
+  if isinstance(action, np.ma.MaskedArray):
+    raise ValueError(f"{who}a flat action is a masked array, whose mask would be ignored; pass "
+                     "a plain array")
+  try:
+    a = np.asarray(action)
+  except Exception as e:      # ragged lists and the like
+    raise ValueError(f"{who}a flat action must be an array of shape ({len(names)},): {e}") from None
+  if a.shape != (len(names),):
+    raise ValueError(f"{who}a flat action must be an array of shape ({len(names)},) holding "
+                     f"{', '.join(names)}; got {type(action).__name__} of shape {a.shape}")
+  if a.dtype.kind not in "iuf":
+    raise ValueError(f"{who}a flat action must hold real numbers in [-1, 1]; got dtype {a.dtype}")
+  bad = np.flatnonzero(~((a >= -1.0) & (a <= 1.0)))      # NaN fails both
+  if bad.size:
+    i = bad[0]
+    raise ValueError(f"{who}flat action entry {i} ({names[i]}) must be a finite number in "
+                     f"[-1, 1], got {a[i].item()!r}")
+  return a.astype(np.float64)
+
+
+def check_max_cycles(max_cycles) -> int | None:
+  """The cycle limit as an int (None stays None: no limit); ValueError unless a positive integer."""
+  if max_cycles is None:
+    return None
+  if (isinstance(max_cycles, (bool, np.bool_)) or not isinstance(max_cycles, numbers.Integral)
+      or max_cycles < 1):
+    raise ValueError(f"max_cycles must be a positive integer number of cycles or None (no "
+                     f"limit), got {max_cycles!r}")
+  return int(max_cycles)

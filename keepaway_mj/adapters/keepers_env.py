@@ -1,7 +1,8 @@
 """The keepers as agents at the paper's decision level: a PettingZoo `ParallelEnv`.
 
 Needs the optional extra: `pip install keepaway-mj[pettingzoo]`.  `aec_env(...)` gives
-the same game as an `AECEnv`, through PettingZoo's `parallel_to_aec`.
+the same game as an `AECEnv`, through PettingZoo's `parallel_to_aec`.  Its environment card
+is `docs/pettingzoo.md`.
 
 Agents: keeper_0 .. keeper_{K-1}, the forwards.  The skills play everything else, as in
 the gymnasium env (`keepaway_mj.adapters.gym_env`): GetOpen, GoToBall, the pass under way

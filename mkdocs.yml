@@ -43,3 +43,4 @@ nav:
       - 4v3 and 5v4: results/games.md
       - Policy evaluation: results/policy_evaluation.md
       - Transfer 3v2 to 4v3: results/transfer.md
+      - A batched vector env: results/vector.md

@@ -37,8 +37,8 @@ class KeepawayEnv(gymnasium.Env):
 
   def __init__(self, keepers: int = Game.keepers, takers: int = Game.takers,
                region: float = Game.region, vision: str = Game.vision, noise: bool = Game.noise,
-               time_limit: float = Game.time_limit, render_mode=None,
-               takers_strategy: str = Game.takers_strategy):
+               time_limit: float = Game.time_limit, render_mode: str | None = None,
+               takers_strategy: str = Game.takers_strategy) -> None:
     check_render_mode(render_mode, self.metadata, " (for a recording of many episodes "
                       "see `python train.py replay`)")
     self.render_mode = render_mode

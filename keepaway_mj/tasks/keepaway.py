@@ -332,7 +332,7 @@ def _check_config(config) -> None:
     raise ValueError(f"time_limit must be a positive number of seconds (or inf), got {limit!r}")
 
 
-def load(name: str = "keepaway_3v2", **overrides) -> Environment:
+def load(name: str = "keepaway_3v2", **overrides: int | float | str | bool | None) -> Environment:
   """Returns the named keepaway task as a `dm_env.Environment`.
 
   Args:

@@ -26,7 +26,8 @@ import numpy as np
 
 from keepaway_mj import atomic
 from keepaway_mj.configs import flag_type
-from keepaway_mj.experiments import curves, learning, statistics
+from keepaway_mj.decisions.policies import POLICIES
+from keepaway_mj.experiments import curves, figures, learning, statistics
 from keepaway_mj.records import curve
 
 SOURCE = dict(keepers=3, takers=2, region=20.0)
@@ -108,16 +109,16 @@ def figure(rows: dict, args, threshold: float, path) -> None:
       ax.plot(grid + args.source_hours, mean, color=color, linestyle="--",
               label=f"the same, counting the {args.source_hours:g} h of 3v2 training")
   ax.axhline(threshold, color="black", linestyle=":",
-             label=f"hand-coded (2001) policy in 4v3: {threshold:.2f} s")
+             label=f"{POLICIES.label('hand')} in 4v3: {threshold:.2f} s")
   ax.set_xlim(0.0, args.target_hours + args.source_hours)
   ax.set_xlabel("training time (simulated hours)")
-  ax.set_ylabel(f"episode length (s), mean of the last {args.window} episodes")
+  shortest = min(len(r) for kind in KINDS for r in rows[kind])
+  ax.set_ylabel(f"episode length (s), mean of the last {min(args.window, shortest):,} episodes")
   ax.set_title(f"4 vs 3 keepaway (25 m): Q-learning with and without transfer from 3 vs 2\n"
-               f"mean over {len(args.seeds)} seeds, 95% bands", fontsize=10)
-  ax.legend(fontsize=8, loc="lower right")
+               f"mean over {len(args.seeds)} seeds and its 95% band", fontsize=10)
+  ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, frameon=False)
   ax.grid(alpha=0.3)
-  fig.tight_layout()
-  atomic.save_figure(fig, path, dpi=150)
+  figures.save(fig, path)
   plt.close(fig)
 
 

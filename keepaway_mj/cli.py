@@ -2,6 +2,7 @@
 
   keepaway-mj                             # the main job: Figure 7 (five settings x 3 seeds)
   keepaway-mj figure7 --hours 15 --seeds 3
+  keepaway-mj figure7-quick                # the same figure in under a minute of CPU
   keepaway-mj sweep --grid alpha=0.0625,0.125 --grid learner=q,sarsa --seeds 5 --out results/sweep
   keepaway-mj learn --hours 15 --alpha 0.125 --out results/learn
   keepaway-mj learn --resume results/learn
@@ -149,6 +150,12 @@ def run_figure7(config: figure7.Figure7Config) -> None:
     result = figure7.run(config, progress=bar)
   print(figure7.table(result))
   print(f"wrote {config.out}/curves.png, summary.md, summary.csv, seeds.csv and sweep.json")
+
+
+@EXPERIMENTS.add("figure7-quick", label="Figure 7 in under a minute of CPU: 45-minute runs, its "
+                 "own folder (results/figure7-quick)")
+def run_figure7_quick(config: figure7.QuickConfig) -> None:
+  run_figure7(config)
 
 
 @EXPERIMENTS.add("sweep", label="learning runs over a grid of learn settings x seeds")

@@ -161,7 +161,7 @@ def test_a_small_sweep_writes_every_run_and_the_summaries(small):
   assert (out / "curves.png").read_bytes()[:4] == b"\x89PNG"
   assert json.loads((out / "sweep.json").read_text()) == json.loads(json.dumps(result))
   assert len((out / "summary.csv").read_text().splitlines()) == 3
-  assert "| alpha_0.125 | 2 |" in (out / "summary.md").read_text()
+  assert "| α = 1/8 | 2 |" in (out / "summary.md").read_text()
 
 
 def test_the_summary_is_the_statistics_of_the_runs_files(small):
@@ -185,11 +185,11 @@ def test_the_summary_is_the_statistics_of_the_runs_files(small):
     assert 0 <= row["p_value"] <= 1
 
 
-def test_the_text_tables_stay_aligned_with_long_setting_names(small):
+def test_the_text_tables_stay_aligned_with_long_setting_labels(small):
   _, result, _ = small
-  long = {**result, "summary": [dict(r, setting=r["setting"] + "-tilings_2005-lam_0.9-epsilon_0.05")
+  long = {**result, "summary": [dict(r, label=r["label"] + ", 2005 tilings, λ = 0.9, ε = 0.05")
                                 for r in result["summary"]],
-          "seeds": [dict(r, setting=r["setting"] * 3) for r in result["seeds"]]}
+          "seeds": [dict(r, label=r["label"] * 5) for r in result["seeds"]]}
   for text in (report.table(long).splitlines()[:-1], report.seeds_table(long).splitlines()):
     # Cells are padded to their column's width: only one too wide makes its line longer.
     assert len({len(line) for line in text}) == 1, "\n".join(text)

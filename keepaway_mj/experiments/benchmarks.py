@@ -14,6 +14,7 @@ from keepaway_mj import atomic, seeding
 from keepaway_mj.configs import TaskConfig, option
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policies import POLICIES
+from keepaway_mj.experiments import figures
 from keepaway_mj.play.game import Game
 from keepaway_mj.play.recorders import Durations, KwyLog
 from keepaway_mj.play.runner import Runner
@@ -59,24 +60,36 @@ def evaluate(policy: str, episodes: int, seed: int, game: Game = Game(), progres
 
 
 def plot_histograms(results: dict, path) -> None:
-  """Figure 8: one histogram of episode lengths per policy, same bins and axes."""
+  """Figure 8: one histogram of episode lengths per policy, same bins and axes.
+
+  The last bin holds every episode from its left edge on, and says what share that is; a
+  dashed line marks each policy's mean, keyed with the bars above the panels."""
   import matplotlib
   matplotlib.use("Agg")
   import matplotlib.pyplot as plt
-  names = list(results)
-  fig, axes = plt.subplots(len(names), 1, figsize=(6, 1.9 * len(names)), sharex=True, sharey=True)
-  for ax, name in zip(np.atleast_1d(axes), names):
+  names, tail = list(results), BINS_S[-2]
+  fig, axes = plt.subplots(len(names), 1, figsize=(6, 1.9 * len(names) + 0.5), sharex=True,
+                           sharey=True, squeeze=False, layout="constrained")
+  top = 0.0
+  for ax, name in zip(axes[:, 0], names):
     r = results[name]
     durations = np.minimum(r["durations_s"], BINS_S[-1] - 1e-9)   # the last bin holds the tail
-    ax.hist(durations, bins=BINS_S, weights=np.full(len(durations), 1 / len(durations)),
-            color="tab:blue", edgecolor="white")
-    ax.axvline(r["mean_s"], color="black", linestyle="--", linewidth=1)
+    heights, _, bars = ax.hist(durations, bins=BINS_S, color="tab:blue", edgecolor="white",
+                               weights=np.full(len(durations), 1 / len(durations)))
+    mean = ax.axvline(r["mean_s"], color="black", linestyle="--", linewidth=1)
+    share = figures.tail_share(r["durations_s"], tail)
+    ax.annotate(f"{share:.0%} ≥ {tail:g} s", (BINS_S[-1], heights[-4:].max()), xytext=(0, 3),
+                textcoords="offset points", ha="right", va="bottom", fontsize=8)
+    top = max(top, heights.max())
     ax.set_title(f"{POLICIES.label(name)}: mean {r['mean_s']:.2f} ± {r['ci95_s']:.2f} s, "
-                 f"{r['taken_fraction']:.0%} taken", fontsize=9)
-    ax.set_ylabel("fraction")
-  np.atleast_1d(axes)[-1].set_xlabel("episode length (s of simulated time; last bin ≥ 29 s)")
-  fig.tight_layout()
-  atomic.save_figure(fig, path, dpi=150)
+                 f"{r['taken_fraction']:.0%} taken, {r['out_fraction']:.0%} out", fontsize=9)
+    ax.set_ylabel("share")
+  axes[0, 0].set_ylim(0, top * 1.2)        # room for the tail's share above its bar
+  axes[-1, 0].set_xlabel(f"episode length (s of simulated time; the last bin holds every "
+                         f"episode ≥ {tail:g} s)")
+  fig.legend([bars[0], mean], ["share of the episodes in each 1 s bin", "mean (± 95% in the "
+             "title)"], loc="outside upper center", ncol=2, fontsize=8, frameon=False)
+  figures.save(fig, path)
   plt.close(fig)
 
 

@@ -25,7 +25,7 @@ import numpy as np
 from keepaway_mj import atomic, kernels, params
 from keepaway_mj.configs import Config, option, seed_option
 from keepaway_mj.decisions.policies import POLICIES
-from keepaway_mj.experiments import benchmarks, statistics
+from keepaway_mj.experiments import benchmarks, figures, statistics
 from keepaway_mj.play.game import Game
 from keepaway_mj.records import kwy
 
@@ -181,30 +181,36 @@ def csv_table(result: dict) -> str:
 
 
 def plot_histograms(result: dict, path) -> None:
-  """Each policy's episode lengths, ours and the server's, on the same bins."""
+  """Each policy's episode lengths, ours and the server's, on the same bins.
+
+  The last bin holds every episode from its left edge on; each side's share of it is written
+  beside the legend, outside the data, and each side's mean is a dashed line of its colour."""
   import matplotlib
   matplotlib.use("Agg")
   import matplotlib.pyplot as plt
   names = list(result["durations_s"])
-  fig, axes = plt.subplots(len(names), 1, figsize=(6.4, 2.2 * len(names)), squeeze=False)
+  fig, axes = plt.subplots(len(names), 1, figsize=(6.4, 2.2 * len(names) + 0.4), squeeze=False,
+                           layout="constrained")
   for ax, name in zip(axes[:, 0], names):
     both = result["durations_s"][name]
     top = np.percentile(np.concatenate([both["ours"], both["server"]]), 98)
     # Bins of whole cycles (durations are multiples of 0.1 s), about 30 of them.
     width = max(1, math.ceil(top / 30 / CYCLE_S)) * CYCLE_S
     bins = np.arange(0.0, top + width, width)
+    tail, shares = bins[-2], []
     for side, color in (("ours", "tab:blue"), ("server", "tab:orange")):
       d = np.asarray(both[side])
       ax.hist(np.minimum(d, bins[-1] - width / 2), bins, histtype="step", color=color,
-              linewidth=1.5, density=True, label=f"{side}: mean {d.mean():.2f} s (dashed)")
-      ax.axvline(d.mean(), color=color, linestyle="--", linewidth=1)
-    ax.set_title(f"{POLICIES.label(name)} (the last bin holds those ≥ {bins[-2]:.1f} s)",
-                 fontsize=10)
+              linewidth=1.5, density=True, label=side)
+      ax.axvline(d.mean(), color=color, linestyle="--", linewidth=1,
+                 label=f"{side}, mean {d.mean():.2f} s")
+      shares.append(f"{side} {figures.tail_share(d, tail):.0%}")
+    ax.text(1.03, 0.0, f"in the last bin\n(≥ {tail:.1f} s):\n" + ", ".join(shares),
+            transform=ax.transAxes, fontsize=8, va="bottom")
+    ax.set_title(POLICIES.label(name), fontsize=10)
     ax.set_ylabel("share per s")
-    ax.legend(fontsize=8, frameon=False)
+    ax.legend(fontsize=8, frameon=False, loc="upper left", bbox_to_anchor=(1.01, 1))
   axes[-1, 0].set_xlabel("episode length (s)")
   fig.suptitle(f"Ours and the real server, {result['config']['vision']} vision", fontsize=11)
-  fig.tight_layout()
-  with atomic.replacing(path, "wb") as f:
-    fig.savefig(f, format="png", dpi=120)
+  figures.save(fig, path)
   plt.close(fig)

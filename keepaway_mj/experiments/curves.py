@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 
-from keepaway_mj import atomic
+from keepaway_mj.experiments import figures
 
 
 def plot_curve(curve_rows, path, window: int, title: str) -> None:
@@ -15,8 +15,7 @@ def plot_curve(curve_rows, path, window: int, title: str) -> None:
   fig, ax = plt.subplots(figsize=(6.5, 4))
   plot_average(ax, curve_rows, window, None)
   ax.set_title(title, fontsize=9)
-  fig.tight_layout()
-  atomic.save_figure(fig, path, dpi=150)
+  figures.save(fig, path)
   plt.close(fig)
 
 
@@ -33,7 +32,7 @@ def plot_average(ax, curve_rows, window: int, label) -> None:
   w = max(1, min(window, len(curve_rows) // 5 or 1))
   ax.plot(*moving_average(curve_rows, w), label=label, linewidth=1.2)
   ax.set_xlabel("training time (simulated hours)")
-  ax.set_ylabel(f"episode length (s), mean of {w} episodes")
+  ax.set_ylabel(f"episode length (s), mean of the last {w:,} episodes")
 
 
 def smoothed(rows: list, window: int, grid: np.ndarray) -> np.ndarray:

@@ -22,6 +22,7 @@ from keepaway_mj import atomic, seeding
 from keepaway_mj.configs import Config, option, seed_option
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.state_variables import state_variables
+from keepaway_mj.experiments import figures
 from keepaway_mj.learning import tilings
 from keepaway_mj.learning.value import ValueFunction
 from keepaway_mj.play.game import Game
@@ -193,12 +194,13 @@ def plot_figure5(returns, estimates, path, title) -> None:
   h = ax.hist2d(estimates, returns, bins=[60, 40], range=[[-1.05, 0.05], [-1.05, 0.05]],
                 cmap="viridis", norm=matplotlib.colors.LogNorm())
   fig.colorbar(h[3], ax=ax, label="decision steps")
-  ax.plot([-1, 0], [-1, 0], color="white", linewidth=0.8, linestyle="--")
+  ax.plot([-1, 0], [-1, 0], color="red", linewidth=0.8, linestyle="--",
+          label="estimate = return")
+  ax.legend(loc="lower left", fontsize=8)
   ax.set_xlabel("estimated value V(s)")
   ax.set_ylabel("empirical return −γ^(T−t−1)")
   ax.set_title(title, fontsize=9)
-  fig.tight_layout()
-  atomic.save_figure(fig, path, dpi=150)
+  figures.save(fig, path)
   plt.close(fig)
 
 

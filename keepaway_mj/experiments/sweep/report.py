@@ -17,7 +17,7 @@ import numpy as np
 
 from keepaway_mj import atomic
 from keepaway_mj.decisions.policies import POLICIES
-from keepaway_mj.experiments import curves, statistics
+from keepaway_mj.experiments import curves, figures, statistics
 from keepaway_mj.experiments.sweep.jobs import BenchmarkJob, game_name
 from keepaway_mj.records import curve
 
@@ -30,6 +30,7 @@ RUN_SUMMARY = {"episodes": "count", "first_500_mean_s": "number", "final_mean_s"
                "hold_fraction": "number", "cycles_per_s": "number"}
 GREEDY_SUMMARY = {"mean_s": "number", "ci95_s": "number or null"}
 BENCHMARK_SUMMARY = {"mean_s": "positive"}
+FIRST = int("first_500_mean_s".split("_")[1])      # the episodes that key's mean holds at most
 
 
 def _read(path, fields: dict) -> dict:
@@ -65,11 +66,13 @@ def summarize(config, settings: dict, policies, jobs: dict, lost=(), title=None)
   """Reads every finished job's files and writes the summaries of the sweep (`RunsConfig`
   `config`); returns sweep.json's content."""
   root = pathlib.Path(config.out)
-  bench = {}      # game name -> policy -> per-seed means
+  bench, games = {}, {}      # game name -> policy -> per-seed means; game name -> settings
   for job in jobs.values():
     if isinstance(job, BenchmarkJob):
+      games[game_name(job.game)] = figures.game_settings(job.game)
       bench.setdefault(game_name(job.game), {}).setdefault(job.policy, []).append(
           _read(root / job.folder / "summary.json", BENCHMARK_SUMMARY)["mean_s"])
+  labels, shared = figures.labels(settings)
   seeds, rows, played = [], [], {}       # all read and checked before anything is written
   for name, s in settings.items():
     runs = []
@@ -79,8 +82,8 @@ def summarize(config, settings: dict, policies, jobs: dict, lost=(), title=None)
       g = _read(root / job.folder / "greedy" / "summary.json", GREEDY_SUMMARY)
       played.setdefault(name, []).append(_curve(root / job.folder, r["episodes"]))
       hand = bench[game_name(job.config.game())]["hand"][k]
-      runs.append({"setting": name, "seed_index": k, "seed": job.config.seed,
-                   "episodes": r["episodes"], "first_500_mean_s": r["first_500_mean_s"],
+      runs.append({"setting": name, "label": labels[name], "seed_index": k,
+                   "seed": job.config.seed, "episodes": r["episodes"], "first_500_mean_s": r["first_500_mean_s"],
                    "final_mean_s": r["final_mean_s"], "greedy_mean_s": g["mean_s"],
                    "greedy_ci95_s": g["ci95_s"], "hand_mean_s": hand,
                    "final_over_hand": r["final_mean_s"] / hand,
@@ -88,14 +91,15 @@ def summarize(config, settings: dict, policies, jobs: dict, lost=(), title=None)
                    # runs finished before keepaway-mj reported it have none
                    "compile_s": r.get("compile_s", math.nan)})
     seeds += runs
-    rows.append(_row(name, s, runs, jobs[f"{name}/seed_0"].config))
-  result = {"config": dataclasses.asdict(config), "settings": settings,
+    rows.append(_row(name, labels[name], s, runs, jobs[f"{name}/seed_0"].config))
+  result = {"config": dataclasses.asdict(config), "settings": settings, "shared": shared,
+            "games": figures.labels(games)[0],
             "benchmarks": {t: {p: dict(zip(("mean_s", "ci95_s"), statistics.mean_interval(v)),
                                        per_seed=v) for p, v in by_policy.items()}
                            for t, by_policy in bench.items()},
             "summary": rows, "seeds": seeds, "lost_workers": list(lost)}
   keys = list(dict.fromkeys(k for s in settings.values() for k in s))
-  atomic.write_text(root / "summary.csv", _csv(rows, ["setting", *keys]))
+  atomic.write_text(root / "summary.csv", _csv(rows, ["setting", "label", *keys]))
   atomic.write_text(root / "seeds.csv", _csv(seeds, []))
   atomic.write_text(root / "summary.md", markdown(result))
   plot(config, played, result, root / "curves.png", title)
@@ -103,11 +107,11 @@ def summarize(config, settings: dict, policies, jobs: dict, lost=(), title=None)
   return result
 
 
-def _row(name: str, settings: dict, runs: list, config) -> dict:
+def _row(name: str, label: str, settings: dict, runs: list, config) -> dict:
   """One setting's statistics over its seeds."""
   final = [r["final_mean_s"] for r in runs]
   hand = [r["hand_mean_s"] for r in runs]
-  row = {"setting": name, **settings, "seeds": len(runs), "window": config.window}
+  row = {"setting": name, "label": label, **settings, "seeds": len(runs), "window": config.window}
   for key, values in (("final", final), ("greedy", [r["greedy_mean_s"] for r in runs]),
                       ("hand", hand), ("final_over_hand", [r["final_over_hand"] for r in runs])):
     row[f"{key}_mean"], row[f"{key}_ci95"] = statistics.mean_interval(values)
@@ -125,21 +129,34 @@ def _csv(rows: list, first: list) -> str:
   return out.getvalue()
 
 
+def last_window(result: dict) -> str:
+  """The episodes the runs' final means hold: "last 1,000 episodes", "last 380 episodes"."""
+  window = result["summary"][0]["window"] if result["summary"] else 0
+  return figures.window("last", window, [r["episodes"] for r in result["seeds"]])
+
+
+def first_window(result: dict) -> str:
+  """The episodes the runs' first means hold: "first 500 episodes", "first 380 episodes"."""
+  return figures.window("first", FIRST, [r["episodes"] for r in result["seeds"]])
+
+
 def markdown(result: dict) -> str:
   """summary.md: one row per setting, means over seeds with 95% t-intervals."""
-  window = result["summary"][0]["window"] if result["summary"] else 0
-  lines = [f"| setting | seeds | last {window:,} episodes | greedy | hand-coded | "
-           "last / hand-coded | Welch p vs hand-coded |", "|---|---|---|---|---|---|---|"]
+  last = last_window(result)
+  greedy = f"greedy, {result['config']['greedy_episodes']:,} episodes"
+  lines = [f"| setting | seeds | {last} | {greedy} | hand-coded | last / hand-coded | "
+           "Welch p vs hand-coded |", "|---|---|---|---|---|---|---|"]
   pm = statistics.format_interval
   for r in result["summary"]:
-    lines.append(f"| {r['setting']} | {r['seeds']} | {pm(r['final_mean'], r['final_ci95'])} | "
+    lines.append(f"| {r['label']} | {r['seeds']} | {pm(r['final_mean'], r['final_ci95'])} | "
                  f"{pm(r['greedy_mean'], r['greedy_ci95'])} | {pm(r['hand_mean'], r['hand_ci95'])} | "
                  f"{pm(r['final_over_hand_mean'], r['final_over_hand_ci95'], '')} | "
                  f"{statistics.format_p(r['p_value'])} |")
   hours = result["config"]["hours"]
-  lines += ["", f"Means over seeds with 95% t-intervals; {hours:g} simulated hours per run. "
-            "Welch's two-sided t-test of the last-episodes means against hand-coded's, per seed "
-            "on the same starts."]
+  shared = f"All settings: {result['shared']}. " if result["shared"] else ""
+  lines += ["", f"{shared}Means over seeds with 95% t-intervals; {hours:g} simulated hours per "
+            f"run. Welch's two-sided t-test of the means of the {last} against hand-coded's, "
+            "per seed on the same starts."]
   return "\n".join(lines) + "\n"
 
 
@@ -160,10 +177,11 @@ def _aligned(header: dict, rows) -> list:
 
 def seeds_table(result: dict) -> str:
   """A plain-text table of every run: one line per setting and seed."""
-  header = {"setting": 28, "seed": 4, "episodes": 8, "first 500": 9, "final": 7, "greedy": 15,
-            "hand": 6, "x hand": 6, "hold": 5, "cycles/s": 8, "compile s": 9}
+  header = {"setting": 28, "seed": 4, "episodes": 8, first_window(result): 9,
+            last_window(result): 7, "greedy": 15, "hand": 6, "x hand": 6, "hold": 5,
+            "cycles/s": 8, "compile s": 9}
   return "\n".join(_aligned(header, (
-      [r["setting"], f"{r['seed_index']:d}", f"{r['episodes']:d}", f"{r['first_500_mean_s']:.2f}",
+      [r["label"], f"{r['seed_index']:d}", f"{r['episodes']:d}", f"{r['first_500_mean_s']:.2f}",
        f"{r['final_mean_s']:.2f}", f"{r['greedy_mean_s']:7.2f} ± {r['greedy_ci95_s']:5.2f}",
        f"{r['hand_mean_s']:.2f}", f"{r['final_over_hand']:.2f}", f"{r['hold_fraction']:.0%}",
        f"{r['cycles_per_s']:,.0f}", f"{r['compile_s']:.1f}"]
@@ -172,17 +190,18 @@ def seeds_table(result: dict) -> str:
 
 def table(result: dict) -> str:
   """A plain-text table of the settings: means over seeds with 95% intervals."""
-  header = {"setting": 28, "seeds": 5, "final": 15, "greedy": 15, "x hand": 13, "p": 8}
+  header = {"setting": 28, "seeds": 5, last_window(result): 15, "greedy": 15, "x hand": 13,
+            "p": 8}
   pm = statistics.format_interval
   lines = _aligned(header, (
-      [r["setting"], f"{r['seeds']:d}", pm(r["final_mean"], r["final_ci95"]),
+      [r["label"], f"{r['seeds']:d}", pm(r["final_mean"], r["final_ci95"]),
        pm(r["greedy_mean"], r["greedy_ci95"]),
        pm(r["final_over_hand_mean"], r["final_over_hand_ci95"], ""),
        statistics.format_p(r["p_value"])]
       for r in result["summary"]))
-  bench = "; ".join(f"{t}: " + ", ".join(f"{POLICIES.label(p)} {b['mean_s']:.2f} s"
-                                          for p, b in by_policy.items())
-                    for t, by_policy in result["benchmarks"].items())
+  bench = "; ".join(f"{result['games'][t]}: " + ", ".join(
+      f"{POLICIES.label(p)} {b['mean_s']:.2f} s" for p, b in by_policy.items())
+      for t, by_policy in result["benchmarks"].items())
   return "\n".join(lines + [f"benchmarks (mean over seeds): {bench}"])
 
 
@@ -199,17 +218,19 @@ def _curve(folder: pathlib.Path, episodes: int) -> list:
 def plot(config, rows: dict, result: dict, path, title=None) -> None:
   """Each setting's mean curve over seeds with its 95% band; the benchmarks as lines.
 
-  `rows` holds each setting's curves, one list of rows per seed."""
+  `rows` holds each setting's curves, one list of rows per seed.  The legend sits below the
+  axes, clear of the curves, and names each setting by its label."""
   import matplotlib
   matplotlib.use("Agg")
   import matplotlib.pyplot as plt
   grid = np.linspace(0, config.hours, GRID_POINTS)
   # A short run gets a shorter window, so that its curve still has a fifth of its episodes.
   window = max(1, min(config.smooth, min(len(r) for runs in rows.values() for r in runs) // 5))
+  labels = {r["setting"]: r["label"] for r in result["summary"]}
   fig, ax = plt.subplots(figsize=(7.5, 4.8))
   for name, runs in rows.items():
     mean, half = statistics.band([curves.smoothed(r, window, grid) for r in runs], grid)
-    (line,) = ax.plot(grid, mean, linewidth=1.2, label=name)
+    (line,) = ax.plot(grid, mean, linewidth=1.2, label=labels[name])
     if config.seeds > 1:
       ax.fill_between(grid, mean - half, mean + half, color=line.get_color(), alpha=0.2,
                       linewidth=0)
@@ -217,14 +238,21 @@ def plot(config, rows: dict, result: dict, path, title=None) -> None:
   many = len(result["benchmarks"]) > 1
   for task, by_policy in result["benchmarks"].items():
     for policy, b in by_policy.items():
+      game = f", {result['games'][task]}" if many else ""
       ax.axhline(b["mean_s"], color="grey", linestyle=next(styles), linewidth=1,
-                 label=f"{POLICIES.label(policy)}{', ' + task if many else ''} ({b['mean_s']:.1f} s)")
+                 label=f"{POLICIES.label(policy)}{game}: {b['mean_s']:.1f} s")
   ax.set_xlabel("training time (simulated hours)")
   ax.set_xlim(0, config.hours)
-  ax.set_ylabel(f"episode length (s), mean of the last {window} episodes")
-  ax.set_title(title or f"{config.seeds} seeds per setting: mean and 95% band", fontsize=10)
-  ax.legend(fontsize=7, loc="lower right", ncol=2)
+  ax.set_ylabel(f"episode length (s), mean of the last {window:,} episodes")
+  ax.set_title(title or default_title(config.seeds, result["shared"]), fontsize=10)
+  ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, frameon=False)
   ax.set_ylim(bottom=0)
-  fig.tight_layout()
-  atomic.save_figure(fig, path, dpi=150)
+  figures.save(fig, path)
   plt.close(fig)
+
+
+def default_title(seeds: int, shared: str) -> str:
+  """A sweep's title: what its settings share, then what the curves and bands are."""
+  over = (f"{seeds} seeds per setting: the mean and its 95% band" if seeds > 1 else
+          "1 seed per setting")
+  return f"{shared}\n{over}" if shared else over

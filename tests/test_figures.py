@@ -32,6 +32,7 @@ def test_figure7s_settings_are_told_apart_by_their_learning_rates():
   assert labels == {"alpha_1_32": "α = 1/32", "alpha_1_16": "α = 1/16", "alpha_1_8": "α = 1/8",
                     "alpha_1_4": "α = 1/4", "alpha_1_8_eps_0.01": "α = 1/8, ε = 0.01"}
   assert shared == "full vision"
+  assert figures.common(figure7.Figure7Config().settings()) == {"vision": "full"}
 
 
 def test_a_grids_settings_are_labelled_by_what_sets_them_apart():

@@ -78,14 +78,20 @@ def label(settings: dict) -> str:
   return ", ".join(parts)
 
 
+def common(settings: dict) -> dict:
+  """The values every setting of {name: settings} has alike (all of one setting's)."""
+  values = list(settings.values())
+  return {k: v for k, v in (values[0] if values else {}).items()
+          if all(k in s and s[k] == v for s in values)}
+
+
 def labels(settings: dict) -> tuple[dict, str]:
   """({name: label}, common): each setting of {name: settings} labelled by what sets it apart
   from the others, and the label of what they all share ("" when there is one setting: its
   label says everything)."""
   if len(settings) < 2:
     return {name: label(s) or name for name, s in settings.items()}, ""
-  values = list(settings.values())
-  shared = {k: v for k, v in values[0].items() if all(k in s and s[k] == v for s in values)}
+  shared = common(settings)
   own = {name: label({k: v for k, v in s.items() if k not in shared})
          for name, s in settings.items()}
   if not all(own.values()):     # one differs only by lacking a value: say everything

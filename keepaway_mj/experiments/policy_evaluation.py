@@ -196,7 +196,7 @@ def plot_figure5(returns, estimates, path, title) -> None:
   fig.colorbar(h[3], ax=ax, label="decision steps")
   ax.plot([-1, 0], [-1, 0], color="red", linewidth=0.8, linestyle="--",
           label="estimate = return")
-  ax.legend(loc="lower left", fontsize=8)
+  ax.legend(loc="upper left", fontsize=8)
   ax.set_xlabel("estimated value V(s)")
   ax.set_ylabel("empirical return −γ^(T−t−1)")
   ax.set_title(title, fontsize=9)

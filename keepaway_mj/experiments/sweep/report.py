@@ -72,7 +72,9 @@ def summarize(config, settings: dict, policies, jobs: dict, lost=(), title=None)
       games[game_name(job.game)] = figures.game_settings(job.game)
       bench.setdefault(game_name(job.game), {}).setdefault(job.policy, []).append(
           _read(root / job.folder / "summary.json", BENCHMARK_SUMMARY)["mean_s"])
-  labels, shared = figures.labels(settings)
+  labels, _ = figures.labels(settings)
+  # What every run plays alike, its game's settings included: the title's and the table's note.
+  shared = figures.label({**figures.common(games), **figures.common(settings)})
   seeds, rows, played = [], [], {}       # all read and checked before anything is written
   for name, s in settings.items():
     runs = []
@@ -153,7 +155,7 @@ def markdown(result: dict) -> str:
                  f"{pm(r['final_over_hand_mean'], r['final_over_hand_ci95'], '')} | "
                  f"{statistics.format_p(r['p_value'])} |")
   hours = result["config"]["hours"]
-  shared = f"All settings: {result['shared']}. " if result["shared"] else ""
+  shared = f"Every run: {result['shared']}. " if result["shared"] else ""
   lines += ["", f"{shared}Means over seeds with 95% t-intervals; {hours:g} simulated hours per "
             f"run. Welch's two-sided t-test of the means of the {last} against hand-coded's, "
             "per seed on the same starts."]
@@ -246,7 +248,8 @@ def plot(config, rows: dict, result: dict, path, title=None) -> None:
   ax.set_ylabel(f"episode length (s), mean of the last {window:,} episodes")
   ax.set_title(title or default_title(config.seeds, result["shared"]), fontsize=10)
   ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, frameon=False)
-  ax.set_ylim(bottom=0)
+  lines = [b["mean_s"] for by_policy in result["benchmarks"].values() for b in by_policy.values()]
+  ax.set_ylim(0, max([ax.get_ylim()[1], *(1.05 * y for y in lines)]))    # no line on the frame
   figures.save(fig, path)
   plt.close(fig)
 

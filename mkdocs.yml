@@ -35,6 +35,7 @@ nav:
       - Architecture: ARCHITECTURE.md
       - Differences from the paper and the server: differences.md
   - Results:
+      - The quick preset: results/quick.md
       - Benchmarks: results/benchmarks.md
       - Beside the real server: results/server.md
       - Figure 7: results/figure7.md

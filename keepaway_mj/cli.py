@@ -33,6 +33,7 @@ from keepaway_mj.configs import option
 from keepaway_mj.decisions.policies import POLICIES
 from keepaway_mj.experiments import benchmarks, conformance, demo, figure7, greedy, learning, replay
 from keepaway_mj.experiments import sweep
+from keepaway_mj.experiments import baselines
 from keepaway_mj.experiments.sweep import grid, report
 from keepaway_mj.experiments import policy_evaluation as pe
 from keepaway_mj.learning import LEARNERS
@@ -149,6 +150,17 @@ def run_figure7(config: figure7.Figure7Config) -> None:
     result = figure7.run(config, progress=bar)
   print(figure7.table(result))
   print(f"wrote {config.out}/curves.png, summary.md, summary.csv, seeds.csv and sweep.json")
+
+
+@EXPERIMENTS.add("baselines", label="deep-RL baselines (SB3's PPO and DQN; needs the deep "
+                 "extra) beside Q-learning and Sarsa at the same simulated hours")
+def run_baselines(config: baselines.BaselinesConfig) -> None:
+  runs = round(baselines.total_hours(config) / config.hours)
+  with HoursBar(baselines.total_hours(config), 1, desc=f"training ({runs} runs)") as bar, \
+      _resumable(config):
+    result = baselines.run(config, progress=bar)
+  print(baselines.markdown(result), end="")
+  print(f"wrote {config.out}/baselines.md, baselines.csv, baselines.json and curves.png")
 
 
 @EXPERIMENTS.add("sweep", label="learning runs over a grid of learn settings x seeds")

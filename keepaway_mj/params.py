@@ -90,6 +90,8 @@ class Coach:
   start_jitter: float = 3.0             # each player starts 0–3 m in from its corner
   ball_inset: float = 4.0               # the ball starts this far in from the (−,−) corner
   centre_jitter: float = 1.0            # a fourth or later keeper starts within ±1 m of the centre
+  # The server's default half (ServerParam::HALF_TIME), which keepaway switches off (half_time=-1).
+  half_time_s: float = 300.0
 
 
 TIMING = Timing()

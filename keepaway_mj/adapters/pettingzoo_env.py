@@ -51,12 +51,10 @@ OBSERVATION_KEYS = ("position", "velocity", "heading", "visible", "age", "self_p
                     "self_velocity", "self_heading", "self_neck")
 ACTION_TYPES = ("dict", "flat")
 FLAT_ACTION_NAMES = tuple(f"score_{name}" for name in COMMANDS) + ACTION_FIELDS[1:]
-# The soccer server's default half (half_time = 300 s, rcssserver's ServerParam::HALF_TIME),
-# which the keepaway framework switches off (half_time=-1): the longest stretch of play the
-# server knows, twenty times a learned 3v2 team's mean episode (about 15 s), so it seldom
-# cuts good play, and it ends every random rollout.
-HALF_TIME_S = 300.0
-MAX_CYCLES = round(HALF_TIME_S / params.TIMING.cycle_s)
+# The soccer server's default half, which the keepaway framework switches off: the longest
+# stretch of play the server knows, twenty times a learned 3v2 team's mean episode (about
+# 15 s), so it seldom cuts good play, and it ends every random rollout.
+MAX_CYCLES = round(params.COACH.half_time_s / params.TIMING.cycle_s)
 
 
 def speed_bound(body: params.Body) -> float:

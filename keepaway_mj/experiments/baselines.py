@@ -35,8 +35,7 @@ import numpy as np
 
 from keepaway_mj import __version__, atomic
 from keepaway_mj.configs import TaskConfig, option
-from keepaway_mj.experiments import curves, deep_rl, engines, learning, statistics, sweep
-from keepaway_mj.experiments.engines import ENGINES
+from keepaway_mj.experiments import curves, deep_rl, learning, statistics, sweep
 from keepaway_mj.experiments.sweep import grid, jobs, report
 from keepaway_mj.learning import LEARNERS
 from keepaway_mj.records import runs
@@ -128,18 +127,7 @@ def run(config: BaselinesConfig, progress=None, engine=None) -> dict:
   config.check()
   planned = plan(config)
   with runs.locked(config.out):
-    root = pathlib.Path(config.out)
-    jobs.refuse_other_runs(root, planned)
-    done = {key: job.hours for key, job in planned.items() if job.done(root)}
-    if progress is not None:
-      progress.update(sum(done.values()))
-    todo = [(key, job) for key, job in planned.items() if key not in done]
-    lost = []
-    if todo:
-      jobs.rehearse(todo)
-      engine = engine or ENGINES[config.engine](root, config.workers, config.address)
-      lost = engines.execute(todo, root, engine, progress, done)
-    return summarize(config, planned, lost)
+    return summarize(config, planned, sweep.play(config, planned, progress, engine))
 
 
 def summarize(config: BaselinesConfig, planned: dict, lost=()) -> dict:

@@ -87,20 +87,29 @@ def run(config: RunsConfig, settings: dict | None = None, policies=("hand",), pr
     raise ValueError("the benchmarks must include the hand-coded policy ('hand')")
   planned = jobs.plan(config, settings, policies)       # every run's config checked before any work
   with runs.locked(config.out):       # one sweep per folder; its runs lock their own folders
-    root = pathlib.Path(config.out)
-    jobs.refuse_other_runs(root, planned)
-    done = {key: job.hours for key, job in planned.items() if job.done(root)}
-    if progress is not None:
-      progress.update(sum(done.values()))
-    todo = [(key, job) for key, job in planned.items() if key not in done]
-    lost = []
-    if todo:
-      _note(progress, "rehearsing each kind of job first")
-      jobs.rehearse(todo)
-      _note(progress, "")
-      engine = engine or ENGINES[config.engine](root, config.workers, config.address)
-      lost = engines.execute(todo, root, engine, progress, done)
+    lost = play(config, planned, progress, engine)
     return report.summarize(config, settings, policies, planned, lost, title)
+
+
+def play(config: RunsConfig, planned: dict, progress=None, engine=None) -> list:
+  """Plays every job of `planned` not yet done in `config.out`, which the caller holds locked,
+  on the engine `config` names (or `engine`); returns the jobs whose workers were lost.
+
+  A finished job is skipped, and its hours go to `progress` first.
+  """
+  root = pathlib.Path(config.out)
+  jobs.refuse_other_runs(root, planned)
+  done = {key: job.hours for key, job in planned.items() if job.done(root)}
+  if progress is not None:
+    progress.update(sum(done.values()))
+  todo = [(key, job) for key, job in planned.items() if key not in done]
+  if not todo:
+    return []
+  _note(progress, "rehearsing each kind of job first")
+  jobs.rehearse(todo)
+  _note(progress, "")
+  engine = engine or ENGINES[config.engine](root, config.workers, config.address)
+  return engines.execute(todo, root, engine, progress, done)
 
 
 def _note(progress, text: str) -> None:

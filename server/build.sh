@@ -22,7 +22,7 @@ RCSSSERVER_COMMIT=ce87001
 KEEPAWAY_TARBALL=keepaway-56acb9e.tar.gz
 KEEPAWAY_DIR=keepaway-56acb9e
 KEEPAWAY_COMMIT=56acb9e
-PACKAGES=(g++ cmake make flex bison zlib1g-dev libboost-system-dev libboost-filesystem-dev
+PACKAGES=(g++ cmake make flex libfl-dev bison zlib1g-dev libboost-system-dev libboost-filesystem-dev
           libboost-program-options-dev)
 
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)

@@ -50,6 +50,9 @@ class Constants(NamedTuple):
   player_rand: float
   collision_passes: int
   collision_bounce: float
+  collision_eps: float
+  collision_widen: float
+  collision_widen_steps: int
   # The framework's skills.
   hold_distance: float
   taker_hold_distance: float
@@ -148,4 +151,7 @@ def _values(region: float) -> Constants:
       neck_max=math.radians(params.TURN.neck_max_deg),
       collision_passes=params.COLLISION.passes,
       collision_bounce=params.COLLISION.bounce,
+      collision_eps=params.COLLISION.eps,
+      collision_widen=params.COLLISION.widen,
+      collision_widen_steps=params.COLLISION.widen_steps,
   )

@@ -63,6 +63,9 @@ class Collision:
 
   passes: int = 10                      # overlaps are split apart up to this many times
   bounce: float = -0.1                  # a collided object's velocity is multiplied by this
+  eps: float = 1e-10                    # each half of a split is (r_a + r_b)/2 + eps, m
+  widen: float = 1.0001                 # ... widened by this factor while still overlapping
+  widen_steps: int = 10                 # ... at most this many times
 
 
 @dataclasses.dataclass(frozen=True)

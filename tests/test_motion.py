@@ -29,6 +29,8 @@ DIR_WEIGHT, DIST_WEIGHT = params.KICK.dir_weight, params.KICK.dist_weight
 INERTIA_MOMENT = params.TURN.inertia_moment
 NECK_MAX = math.radians(params.TURN.neck_max_deg)
 COLLISION_PASSES, BOUNCE = params.COLLISION.passes, params.COLLISION.bounce
+EPS, WIDEN = params.COLLISION.eps, params.COLLISION.widen   # rcssserver's utility.h and calcCollisionPos
+WIDEN_STEPS = params.COLLISION.widen_steps
 TOL = 1e-9
 
 
@@ -60,6 +62,8 @@ class Server:
 
   Velocities are the stored ones (after the decay); headings and necks in radians.
   """
+
+  eps = EPS
 
   def __init__(self, pos, vel, heading, neck):
     self.pos = [[float(x), float(y)] for x, y in pos]
@@ -124,8 +128,10 @@ class Server:
     self.collide()
 
   def collide(self, slack=0.0):
-    """Split every overlapping pair to (r_a + r_b)/2 either side of its midpoint, each object to
-    the mean of its split positions, up to 10 passes; then collided velocities × −0.1.
+    """rcssserver's `Stadium::collisions`: split every overlapping pair to (r_a + r_b)/2 + EPS
+    either side of its midpoint (`calcCollisionPos`, widened ×1.0001 up to 10 times while still
+    overlapping), each object to the mean of its split positions, up to 10 passes; then
+    collided velocities × −0.1.
 
     A pair overlaps when its distance is under r_a + r_b + `slack` (see `outcomes`).
     """
@@ -138,19 +144,13 @@ class Server:
       for a in range(n):
         for b in range(a + 1, n):
           reach = radius[a] + radius[b]
-          dx = self.pos[b][0] - self.pos[a][0]
-          dy = self.pos[b][1] - self.pos[a][1]
-          d = math.hypot(dx, dy)
-          if d >= reach + slack:
+          if math.dist(self.pos[a], self.pos[b]) >= reach + slack:
             continue
           overlap = True
           collided[a] = collided[b] = True
-          ux, uy = dx / d, dy / d
-          mx = (self.pos[a][0] + self.pos[b][0]) / 2
-          my = (self.pos[a][1] + self.pos[b][1]) / 2
-          for k, sign in ((a, -1.0), (b, 1.0)):
-            sums[k][0] += mx + sign * ux * reach / 2
-            sums[k][1] += my + sign * uy * reach / 2
+          for k, p in zip((a, b), self.split(self.pos[a], self.pos[b], reach)):
+            sums[k][0] += p[0]
+            sums[k][1] += p[1]
             sums[k][2] += 1
       if not overlap:
         break
@@ -162,11 +162,28 @@ class Server:
         self.vel[k] = [BOUNCE * self.vel[k][0], BOUNCE * self.vel[k][1]]
     self.collided = [k for k in range(n) if collided[k]]
 
+  def split(self, a, b, reach):
+    """`calcCollisionPos`: a's and b's positions, (r_a + r_b)/2 + EPS from their midpoint."""
+    mid = [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2]
+    half = reach / 2 + self.eps
+    to_a = [a[0] - mid[0], a[1] - mid[1]]
+    to_b = [b[0] - mid[0], b[1] - mid[1]]
+    to_a = [v * half / max(math.hypot(*to_a), EPS) for v in to_a]   # PVector::normalize
+    to_b = [v * half / max(math.hypot(*to_b), EPS) for v in to_b]
+    for _ in range(WIDEN_STEPS):
+      pa = [mid[0] + to_a[0], mid[1] + to_a[1]]
+      pb = [mid[0] + to_b[0], mid[1] + to_b[1]]
+      if math.dist(pa, pb) >= reach:
+        break
+      to_a = [v * WIDEN for v in to_a]
+      to_b = [v * WIDEN for v in to_b]
+    return [mid[0] + to_a[0], mid[1] + to_a[1]], [mid[0] + to_b[0], mid[1] + to_b[1]]
+
 
 def outcomes(server, action):
   """The cycle's results with pairs within 1e-12 of touching counted as overlapping, and as
-  apart.  A split leaves a pair exactly touching, so in a crowd a 1e-16 difference in the moved
-  positions can decide whether it overlaps in the next pass or cycle, and that changes the
+  apart.  Where a crowd's means leave a pair within 1e-16 of touching, that difference in the
+  moved positions decides whether it overlaps in the next pass or cycle, and that changes the
   means and the bounces: the rule is ill-conditioned there, and the two readings differ."""
   results = []
   for slack in (1e-12, -1e-12):
@@ -477,6 +494,24 @@ def test_two_kicks_add_up_before_the_clip():
   server = setup(env, [[0.0, 0.0], [-0.5, 0.0], [0.5, 0.0]], heading=[0.0, math.pi])
   trace = run(env, server, [act(5, p0=(KICK, 1.0, 0.5), p1=(KICK, 1.0, -0.5))] + idle_for(5, 5))
   np.testing.assert_allclose(trace[0][1][0], [0.0, BALL_SPEED_MAX * BALL_DECAY], atol=TOL)
+
+
+def test_three_bodies_a_split_pair_is_not_split_again():
+  """Keeper 1 overlaps keeper 0; split apart in the first pass, he overlaps keeper 2, whom he
+  then pushes in the second.  The server leaves the first pair 2·EPS over touching, so the
+  second pass splits only keepers 1 and 2.  Split to exactly r_a + r_b, the first pair reads
+  as overlapping by rounding in the second pass (1e-16 short), is split again, and keeper 1
+  moves only half as far: after the later passes the positions part by 3e-5 m here (up to
+  6 mm in random crowds of 3 to 5 players)."""
+  env = field()
+  server = setup(env, [[60.0, 80.0], [0.0, 0.0], [0.36, 0.02], [0.96, 0.02]])
+  touching = copy.deepcopy(server)
+  touching.eps = 0.0
+  run(env, server, [act(5)])
+  assert server.collided == [1, 2, 3]
+  touching.cycle(act(5))
+  parted = max(math.dist(p, q) for p, q in zip(touching.pos, server.pos))
+  assert parted > 1e-5, parted
 
 
 def test_a_crowd_of_overlaps_is_split_like_the_server():

@@ -119,14 +119,41 @@ def _overlapping(qpos, xy_qpos, c):
 
 
 @kernel
+def _split(ax, ay, bx, by, reach, c):
+  """Where the server puts an overlapping pair: (a's x, y, b's x, y), as its `calcCollisionPos`.
+
+  Coincident objects (which the server parts at a random angle) are parted along x.
+  """
+  mx, my = (ax + bx) / 2.0, (ay + by) / 2.0
+  pax, pay, pbx, pby = ax - mx, ay - my, bx - mx, by - my
+  half = reach / 2.0 + c.collision_eps
+  ra, rb = math.sqrt(pax * pax + pay * pay), math.sqrt(pbx * pbx + pby * pby)
+  if (ax == bx and ay == by) or (ra < c.collision_eps and rb < c.collision_eps):
+    pax, pay, pbx, pby = -half, 0.0, half, 0.0
+  else:
+    sa, sb = half / max(ra, c.collision_eps), half / max(rb, c.collision_eps)
+    pax, pay, pbx, pby = pax * sa, pay * sa, pbx * sb, pby * sb
+  for _ in range(c.collision_widen_steps):
+    dx, dy = (mx + pbx) - (mx + pax), (my + pby) - (my + pay)
+    if not dx * dx + dy * dy < reach * reach:
+      break
+    w = c.collision_widen
+    pax, pay, pbx, pby = pax * w, pay * w, pbx * w, pby * w
+  return mx + pax, my + pay, mx + pbx, my + pby
+
+
+@kernel
 def collide(qpos, qvel, xy_qpos, xy_dof, bundle):
   """The server's collisions on the moved objects, in place; returns how many objects collided.
 
   Every overlapping ball–player and player–player pair is split apart along the line
-  of centres to (r_a + r_b)/2 on each side of its midpoint; an object in several
-  pairs moves to the mean of its split positions.  This repeats until nothing
-  overlaps, at most `collision_passes` times.  Then every object that collided has
-  its velocity multiplied by `collision_bounce`.
+  of centres to (r_a + r_b)/2 + `collision_eps` on each side of its midpoint (widened
+  by `collision_widen`, at most `collision_widen_steps` times, while rounding leaves
+  it overlapping); an object in several pairs moves to the mean of its split
+  positions.  This repeats until nothing overlaps, at most `collision_passes` times.
+  Then every object that collided has its velocity multiplied by `collision_bounce`.
+  The eps matters: a pair split to exactly r_a + r_b could overlap again by rounding
+  in the next pass of a crowd and be split again, where the server's is left alone.
   """
   c = bundle[0]
   n = xy_qpos.shape[0]
@@ -145,18 +172,15 @@ def collide(qpos, qvel, xy_qpos, xy_dof, bundle):
       for b in range(max(a + 1, 1), n):
         reach = ra + c.player_radius
         dx, dy = x[b] - x[a], y[b] - y[a]
-        d2 = dx * dx + dy * dy
-        if d2 >= reach * reach:
+        if dx * dx + dy * dy >= reach * reach:
           continue
         overlap = True
         collided[a], collided[b] = True, True
-        d = math.sqrt(d2)
-        ux, uy = (dx / d, dy / d) if d > 0.0 else (1.0, 0.0)
-        mx, my = 0.5 * (x[a] + x[b]), 0.5 * (y[a] + y[b])
-        sx[a] += mx - ux * reach / 2
-        sy[a] += my - uy * reach / 2
-        sx[b] += mx + ux * reach / 2
-        sy[b] += my + uy * reach / 2
+        ax, ay, bx, by = _split(x[a], y[a], x[b], y[b], reach, c)
+        sx[a] += ax
+        sy[a] += ay
+        sx[b] += bx
+        sy[b] += by
         count[a] += 1.0
         count[b] += 1.0
     if not overlap:

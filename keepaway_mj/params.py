@@ -25,7 +25,7 @@ class Body:
   decay: float                  # speed multiplier per cycle
   speed_max: float              # m/cycle
   accel_max: float              # m/cycle²
-  rand: float                   # movement noise r: uniform ±r·|v| per component
+  rand: float                   # movement noise r: length U(0, r·|v|), uniform angle (v12 on)
   mass: float                   # kg; only the damping is scaled by it (contacts are off)
 
 

@@ -183,9 +183,21 @@ def check_uniform(samples, bound):
     assert abs(np.corrcoef(samples.T)[0, 1]) < 0.06         # components are independent
 
 
+def check_polar(samples, bound):
+  """Samples (N, 2) are rcssserver's movement noise (`MPObject::noise`, polar since v12):
+  length uniform in [0, bound], angle uniform.  (The server's game log shows it: see
+  scripts/noise_residuals.py.)"""
+  samples = np.asarray(samples)
+  length = np.hypot(*samples.T) / bound
+  angle = np.arctan2(samples[:, 1], samples[:, 0])
+  assert np.all(length <= 1 + 1e-9)
+  check_uniform(2 * length[:, None] - 1, 1.0)
+  check_uniform(angle[:, None] / np.pi, 1.0)
+
+
 @pytest.mark.parametrize("obj,body,start", [(0, params.BALL, [2.0, 0.0]),
                                             (2, params.PLAYER, [0.3, -0.4])])
-def test_movement_noise_is_uniform_within_r_times_speed(obj, body, start):
+def test_movement_noise_is_polar_within_r_times_speed(obj, body, start):
   rand, decay = body.rand, body.decay
   env = noisy_env(3)
   positions = np.vstack([[0.0, 0.0], far_apart(5)])
@@ -197,11 +209,11 @@ def test_movement_noise_is_uniform_within_r_times_speed(obj, body, start):
     place(env, positions, velocities)
     env.step(idle(env))
     samples.append(env.physics.velocities()[obj] / decay - start)
-  check_uniform(samples, rand * np.hypot(*start))
+  check_polar(samples, rand * np.hypot(*start))
 
 
-def test_dash_noise_is_uniform_within_0_1_times_the_new_speed():
-  # From rest a full dash gives 0.6 m/cycle along the body, then noise ±0.06 per component.
+def test_dash_noise_is_polar_within_0_1_times_the_new_speed():
+  # From rest a full dash gives 0.6 m/cycle along the body, then noise of length up to 0.06.
   env = noisy_env(4)
   positions = np.vstack([[0.0, 0.0], far_apart(5)])
   h = math.radians(30.0)
@@ -211,7 +223,7 @@ def test_dash_noise_is_uniform_within_0_1_times_the_new_speed():
     env.step(command(env, 0, DASH, 1.0))
     samples.append(env.physics.velocities()[1] / params.PLAYER.decay
                    - params.DASH_ACCEL_FULL * np.array([np.cos(h), np.sin(h)]))
-  check_uniform(samples, params.PLAYER.rand * params.DASH_ACCEL_FULL)
+  check_polar(samples, params.PLAYER.rand * params.DASH_ACCEL_FULL)
 
 
 @pytest.mark.parametrize("stored,moment,mean_deg", [(0.0, 0.5, 90.0), (0.2, 1.0, 90.0),
@@ -256,19 +268,18 @@ def test_speed_caps_hold_in_a_crowd_with_noise():
   """11 v 11 on 8 m with random commands.
 
   Per cycle, the speed before the noise is at most speed_max if the object was accelerated (the
-  clip), else its stored speed S from the last cycle.  Noise adds at most r·|v| per component,
-  so |v| grows by at most a factor 1 + √2·r; the decay and the collision's × −0.1 only shrink
-  it.  So S_new ≤ decay·(1 + √2·r)·max(speed_max, S_old).  For a player decay·(1 + √2·r) =
-  0.457 < 1, so from rest S ≤ 0.4·1.0·(1 + √2·0.1) = 0.457 every cycle; for the ball 0.94·
-  (1 + √2·0.05) = 1.0065 > 1, so only the per-cycle bound is certain there (a ball that coasts
-  can in principle keep a lucky noise), with S ≤ 0.94·2.7·(1 + √2·0.05) right after a kick.
+  clip), else its stored speed S from the last cycle.  Noise adds a vector of length at most
+  r·|v|, so |v| grows by at most a factor 1 + r; the decay and the collision's × −0.1 only
+  shrink it.  So S_new ≤ decay·(1 + r)·max(speed_max, S_old).  For a player decay·(1 + r) =
+  0.44 < 1, so from rest S ≤ 0.4·1.0·(1 + 0.1) = 0.44 every cycle; for the ball 0.94·
+  (1 + 0.05) = 0.987 < 1 as well, so S ≤ 0.94·2.7·(1 + 0.05) after a kick and at all times.
   """
   env = tasks.load(keepers=11, takers=11, region=8.0, noise=True, seed=8)
   rng = np.random.default_rng(8)
   n = env.task.players
   ball, player = params.BALL, params.PLAYER
-  player_bound = player.decay * player.speed_max * (1 + math.sqrt(2) * player.rand)
-  ball_factor = ball.decay * (1 + math.sqrt(2) * ball.rand)
+  player_bound = player.decay * player.speed_max * (1 + player.rand)
+  ball_factor = ball.decay * (1 + ball.rand)
   env.reset()
   stored = np.zeros(n + 1)
   fastest_player, resets, kicked = 0.0, 0, 0

@@ -26,9 +26,11 @@ from keepaway_mj.server import DASH, KICK, TURN, clip_norm, turn_angle, wrap_ang
 
 @kernel
 def _noisy(vx, vy, rand, u0, u1):
-  """Adds the server's movement noise: a uniform draw in ±rand·|v| per component."""
-  amplitude = rand * math.sqrt(vx * vx + vy * vy)
-  return vx + (2.0 * u0 - 1.0) * amplitude, vy + (2.0 * u1 - 1.0) * amplitude
+  """Adds the server's movement noise (`MPObject::noise`, polar since v12): a vector of
+  length uniform in [0, rand·|v|] at a uniform angle."""
+  length = u0 * rand * math.sqrt(vx * vx + vy * vy)
+  angle = (2.0 * u1 - 1.0) * math.pi
+  return vx + length * math.cos(angle), vy + length * math.sin(angle)
 
 
 @kernel

@@ -54,12 +54,13 @@ def test_a_multi_kick_pass_is_one_decision():
   policy = AlwaysPass()
   team = Team(3, 2, 20.0, policy)
   # The ball lies 1 m off keeper 0's left side, where a kick has f ≈ 0.66: a 14.5 m pass
-  # from there would need about 117% of full power (over the 105% allowed), so the pass
+  # from there would need about 118% of full power (over the 105% allowed), so the pass
   # first kicks the ball in front of the body and sends it with a second kick.
   distance, F = 14.5, params.FRAMEWORK
   f = server.kick_effectiveness(1.0, math.pi / 2, params.TOUCH, params.KICK.kickable_margin,
                                 params.KICK.dir_weight, params.KICK.dist_weight)
-  start = motion.start_speed(math.hypot(distance, 1.0), F.pass_arrival_speed, params.BALL.decay)
+  start = motion.kick_speed_to_travel(math.hypot(distance, 1.0), F.pass_arrival_speed,
+                                     params.BALL.decay)
   assert start / (params.KICK_ACCEL_FULL * f) > F.pass_power_margin
   positions = np.array([[-5.0, 1.0], [-5.0, 0.0], [-5.0 + distance, 0.0], [9.0, 9.0],
                         [9.0, -9.0], [9.5, -8.0]])

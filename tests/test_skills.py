@@ -86,15 +86,19 @@ def test_a_kick_to_a_spot_lands_there_next_cycle(ball, target):
 
 @pytest.mark.parametrize("distance", [6.0, 10.0, 15.0, -10.0])
 def test_a_pass_leaves_at_pass_speed_and_arrives_at_1_2_m_per_cycle(distance):
-  # v0 = 1.2 + D·(1 − 0.94): a ball at stored speed v has covered (v0 − v)/(1 − 0.94) m, so
-  # it is at 1.2 m/cycle just as it has covered D.  -10: a pass straight back through the body.
+  # The framework's getKickSpeedToTravel: n = ln(D·(1/0.94 − 1)/1.2 + 1) / ln(1/0.94) cycles
+  # of the series from 1.2 up by 1/0.94, rounded, and v0 = 1.2 / 0.94^n.  A ball at stored
+  # speed v has covered (v0 − v)/(1 − 0.94) m, so it is near 1.2 m/cycle when it has covered
+  # D.  -10: a pass straight back through the body.
   arrival, loss = C["pass_arrival_speed"], 1.0 - C["ball_decay"]
   env = field([0.7, 0.0], [0.0, 0.0])
   out = np.zeros(4)
   pos, vel = beliefs([0.7, 0.0], [0.0, 0.0], others=[[distance, 0.0]])
   assert pass_ball(ME, pos, vel, 0.0, 2, False, C, out)
   v0 = pass_speed(abs(distance - 0.7), C)
-  assert v0 == pytest.approx(arrival + abs(distance - 0.7) * loss)
+  ratio = 1 / C["ball_decay"]
+  n = round(math.log(abs(distance - 0.7) * (ratio - 1) / arrival + 1) / math.log(ratio))
+  assert v0 == pytest.approx(arrival * ratio ** n, rel=1e-12)
   send(env, 0, out)
   start = np.array([0.7, 0.0])
   covered, speed = [], []
@@ -109,7 +113,7 @@ def test_a_pass_leaves_at_pass_speed_and_arrives_at_1_2_m_per_cycle(distance):
   np.testing.assert_allclose(speed, v0 - loss * covered, atol=1e-9)
   arrived = np.argmax(covered >= abs(distance - 0.7))
   assert covered[arrived] >= abs(distance - 0.7)
-  assert arrival - loss * speed[arrived] / C["ball_decay"] <= speed[arrived] <= arrival + 1e-9
+  assert abs(speed[arrived] - arrival) < 0.15
 
 
 def test_a_pass_from_a_weak_spot_first_brings_the_ball_in_front_then_arrives():

@@ -13,6 +13,8 @@ bit for bit what they were: a power for `free_path`, term by term for
 
 import math
 
+import numpy as np
+
 from keepaway_mj.kernels import kernel
 from keepaway_mj.server import DASH, TURN, clip_norm, turn_angle, wrap_angle
 
@@ -127,6 +129,17 @@ def coast(x, y, vx, vy, n, c):
 def start_speed(distance, end_speed, decay):
   """The speed at which a body, decaying, covers `distance` before it slows to `end_speed`."""
   return end_speed + distance * (1.0 - decay)
+
+
+@kernel
+def kick_speed_to_travel(distance, end_speed, decay):
+  """The framework's `getKickSpeedToTravel`: the number of cycles n of the geometric series
+  from `end_speed` up by 1/decay whose sum is `distance`, rounded to a whole number (`rint`),
+  then end_speed / decay^n.  (`start_speed` is the exact speed; this one is within the
+  rounding of it.)"""
+  ratio = 1.0 / decay
+  cycles = math.log(distance * (ratio - 1.0) / end_speed + 1.0) / math.log(ratio)
+  return end_speed * ratio ** np.rint(cycles)
 
 
 @kernel

@@ -1,7 +1,9 @@
 """PassBall(k): kickTo(teammate, pass_arrival_speed), a kick that arrives at about that speed.
 
-A ball with stored speed v0 covers (v0 − v_a)/(1 − decay) m before it slows to v_a,
-so a pass over D metres starts at v0 = v_a + D·(1 − decay) (`motion.start_speed`).  After
+A ball with stored speed v0 covers (v0 − v_a)/(1 − decay) m before it slows to v_a; a
+pass over D metres starts at the framework's `getKickSpeedToTravel`, v_a / decay^n with n
+the series' cycle count to cover D rounded to a whole number (`motion.kick_speed_to_travel`,
+within the rounding of the exact v_a + D·(1 − decay), `motion.start_speed`).  After
 the framework's `kickTo`: if that exceeds the ball's top speed, kick at full power when the
 ball still leaves faster than pass_full_power_fraction × its top speed, else stop it where
 a kick is strong (f above that fraction) and otherwise bring it in front of the body; if one
@@ -15,7 +17,7 @@ import math
 
 from keepaway_mj.kernels import kernel
 from keepaway_mj.skills.kicking import freeze_ball, kick_close_to_body, kick_gain, kick_to_velocity
-from keepaway_mj.skills.motion import start_speed
+from keepaway_mj.skills.motion import kick_speed_to_travel
 
 # A pass to where the ball already is asks for no speed rather than dividing by zero.
 SHORTEST = 1e-9
@@ -23,8 +25,9 @@ SHORTEST = 1e-9
 
 @kernel
 def pass_speed(distance, c):
-  """Starting speed (m/cycle) for a pass over `distance` m to arrive at pass_arrival_speed."""
-  return start_speed(distance, c.pass_arrival_speed, c.ball_decay)
+  """Starting speed (m/cycle) for a pass over `distance` m to arrive at about
+  pass_arrival_speed, as the framework's `getKickSpeedToTravel` has it."""
+  return kick_speed_to_travel(distance, c.pass_arrival_speed, c.ball_decay)
 
 
 @kernel

@@ -102,7 +102,9 @@ def framework_2005(me, pos, vel, facing, conf, heading, neck, keepers, speed, ch
     first = nearest(pos, bx, by, 1, pos.shape[0], -1)
     if first >= takers_from and first != me and (
         (pos[first, 0] - bx) ** 2 + (pos[first, 1] - by) ** 2 < c.kickable_radius ** 2):
-      turn_toward(heading, ball_angle, speed, c, out)
+      # turnBodyToObject(ball): the ball's next position, seen from the player's own next.
+      face = math.atan2(by + vel[0, 1] - my - mvy, bx + vel[0, 0] - mx - mvx)
+      turn_toward(heading, face, speed, c, out)
       skill = FACE_BALL
     else:
       _go(me, pos, vel, conf, heading, keepers, chase, c, out)

@@ -22,10 +22,11 @@ def turn_toward(heading, angle, speed, c, out):
 @kernel
 def dash_along(heading, vx, vy, distance, c, out):
   """Dashes along the body so that this cycle covers `distance` m (negative: backward), as near
-  as full power allows."""
+  as full power allows: the framework's `getPowerForDash`, which first caps the wanted
+  speed at player_speed_max and then subtracts the speed already along the body."""
   along = vx * math.cos(heading) + vy * math.sin(heading)
   out[0], out[2] = DASH, 0.0
-  out[1] = max(-1.0, min(1.0, (distance - along) / c.dash_accel_full))
+  out[1] = max(-1.0, min(1.0, (min(distance, c.player_speed_max) - along) / c.dash_accel_full))
 
 
 @kernel

@@ -65,8 +65,11 @@ def hold_ball(me, pos, vel, heading, opp, opp_heading, distance, ratio, goal_x, 
   ball_x, ball_y = pos[0, 0], pos[0, 1]
   next_x, next_y = me_x + me_vx, me_y + me_vy
   # The test as written: the spot's angle relative to the body, used as a global angle,
-  # `ratio` metres (not the spot's distance) from the body's position now.
+  # `ratio` metres (not the spot's distance) from the body's position now.  Global in the
+  # player's own frame: the takers' (the right side's) is turned by 180° (goal_x < 0).
   rel = wrap_angle(math.atan2(y - next_y, x - next_x) - heading)
+  if goal_x < 0.0:
+    rel += math.pi
   px, py = me_x + ratio * math.cos(rel), me_y + ratio * math.sin(rel)
   if (ball_x - px) ** 2 + (ball_y - py) ** 2 < c.hold_turn_distance ** 2:
     nx, ny = ball_x + vel[0, 0], ball_y + vel[0, 1]

@@ -63,7 +63,7 @@ class Server:
   Velocities are the stored ones (after the decay); headings and necks in radians.
   """
 
-  eps = EPS
+  eps, widen_steps = EPS, WIDEN_STEPS
 
   def __init__(self, pos, vel, heading, neck):
     self.pos = [[float(x), float(y)] for x, y in pos]
@@ -170,7 +170,7 @@ class Server:
     to_b = [b[0] - mid[0], b[1] - mid[1]]
     to_a = [v * half / max(math.hypot(*to_a), EPS) for v in to_a]   # PVector::normalize
     to_b = [v * half / max(math.hypot(*to_b), EPS) for v in to_b]
-    for _ in range(WIDEN_STEPS):
+    for _ in range(self.widen_steps):
       pa = [mid[0] + to_a[0], mid[1] + to_a[1]]
       pb = [mid[0] + to_b[0], mid[1] + to_b[1]]
       if math.dist(pa, pb) >= reach:
@@ -501,17 +501,18 @@ def test_three_bodies_a_split_pair_is_not_split_again():
   then pushes in the second.  The server leaves the first pair 2·EPS over touching, so the
   second pass splits only keepers 1 and 2.  Split to exactly r_a + r_b, the first pair reads
   as overlapping by rounding in the second pass (1e-16 short), is split again, and keeper 1
-  moves only half as far: after the later passes the positions part by 3e-5 m here (up to
-  6 mm in random crowds of 3 to 5 players)."""
+  moves only half as far: that rule (no EPS, no widening: ours before) ends 0.7 mm from the
+  server's here (and more than 1e-9 from it in 7% of 19,096 random crowds of 3 to 5 players
+  that collide, by up to 6 cm)."""
   env = field()
   server = setup(env, [[60.0, 80.0], [0.0, 0.0], [0.36, 0.02], [0.96, 0.02]])
   touching = copy.deepcopy(server)
-  touching.eps = 0.0
+  touching.eps, touching.widen_steps = 0.0, 0
   run(env, server, [act(5)])
   assert server.collided == [1, 2, 3]
   touching.cycle(act(5))
   parted = max(math.dist(p, q) for p, q in zip(touching.pos, server.pos))
-  assert parted > 1e-5, parted
+  assert 5e-4 < parted < 1e-3, parted
 
 
 def test_a_crowd_of_overlaps_is_split_like_the_server():

@@ -146,7 +146,7 @@ class Framework:
   pass_full_power_fraction: float = 0.85   # kick at full power if the ball still leaves this fast
   pass_power_margin: float = 1.05       # one kick may ask this much of the power available ...
   pass_power_margin_pressed: float = 1.3   # ... or this much with an opponent close
-  pass_pressed_range: float = 2.0       # m: an opponent this close counts as pressing
+  pass_pressed_range: float = 2.0       # m: an opponent this close to the ball counts as pressing
   front_distance: float = 0.497         # m: kickBallCloseToBody(0)'s spot ahead of the body (0.16 + radii)
   getopen_grid: int = 5                 # candidates per side
   getopen_span: float = 0.7             # of the region, centred

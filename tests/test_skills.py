@@ -320,3 +320,27 @@ def test_getopen_runs_to_its_point_then_faces_the_ball():
   assert DASH in commands and commands[-3:] == [TURN] * 3
   face = math.atan2(p[0, 1] - p[2, 1], p[0, 0] - p[2, 0])
   assert abs(math.remainder(h[1] - face, 2 * math.pi)) <= 1e-6
+
+
+def test_accelerate_to_velocity_out_of_reach_sends_the_ball_along_the_aim():
+  # accelerateBallToVelocity: the change (2.5, 0) − (0, 0.8) is beyond one kick, so the kick
+  # is at full power in the direction aim − asin(0.8 / gain), which cancels the ball's
+  # sideways 0.8 m/cycle: the ball leaves along +x at sqrt(gain² − 0.8²) (then decays).
+  # (A full kick along the change, as before, leaves it moving sideways too.)
+  from keepaway_mj.skills.kicking import accelerate_to_velocity, kick_gain
+  pos, vel = beliefs([0.5, 0.0], [0.0, 0.0], ball_v=[0.0, 0.8])
+  gain = kick_gain(ME, pos, 0.0, C)
+  out = np.zeros(4)
+  accelerate_to_velocity(ME, pos, vel, 0.0, 2.5, 0.0, C, out)
+  assert out[0] == KICK and out[1] == 1.0
+  assert math.isclose(out[2] * math.pi, -math.asin(0.8 / gain), abs_tol=1e-12)
+  env = field([0.5, 0.0], [0.0, 0.0], ball_v=[0.0, 0.8])
+  send(env, 0, out)
+  v = env.physics.velocities()[0]
+  assert abs(v[1]) < 1e-9
+  assert math.isclose(v[0], math.sqrt(gain * gain - 0.64) * params.BALL.decay, rel_tol=1e-9)
+  # Within reach, it is the exact kick.
+  accelerate_to_velocity(ME, pos, vel, 0.0, 1.0, 0.0, C, out)
+  env = field([0.5, 0.0], [0.0, 0.0], ball_v=[0.0, 0.8])
+  send(env, 0, out)
+  np.testing.assert_allclose(env.physics.velocities()[0], [params.BALL.decay, 0.0], atol=1e-9)

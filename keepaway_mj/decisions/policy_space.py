@@ -57,7 +57,7 @@ def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, passing_
   my_d = (mx - bx) ** 2 + (my - by) ** 2
   if passing_to[i] > 0:
     if my_d <= r2:
-      pressed = _opponent_within(pos, mx, my, keepers + 1, c.pass_pressed_range)
+      pressed = _opponent_within(pos, bx, by, keepers + 1, c.pass_pressed_range)
       pass_ball(me, pos, vel, heading, passing_to[i], pressed, c, out)
       scan_neck(me, pos, conf, heading, neck, speed, c, out)
       return PASS
@@ -106,8 +106,10 @@ def _get_open(me, pos, vel, heading, neck, speed, origin_x, origin_y, keepers, c
 
 @kernel
 def _opponent_within(pos, x, y, first, distance):
+  """Whether an opponent (objects first..) lies strictly within `distance` of (x, y): kickTo's
+  test of the opponent nearest the ball."""
   for j in range(first, pos.shape[0]):
-    if (pos[j, 0] - x) ** 2 + (pos[j, 1] - y) ** 2 <= distance * distance:
+    if (pos[j, 0] - x) ** 2 + (pos[j, 1] - y) ** 2 < distance * distance:
       return True
   return False
 
@@ -178,7 +180,7 @@ def possession_command(i, action, heading, neck, keepers, m, w, c):
   else:
     to = m.teammates[i, action - 1]
     m.passing_to[i] = to
-    pressed = _opponent_within(pos, mx, my, keepers + 1, c.pass_pressed_range)
+    pressed = _opponent_within(pos, bx, by, keepers + 1, c.pass_pressed_range)
     pass_ball(me, pos, vel, heading[i], to, pressed, c, out)
     skill = PASS
   scan_neck(me, pos, w.confidence[i], heading[i], neck[i], speed, c, out)

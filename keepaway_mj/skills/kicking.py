@@ -43,6 +43,27 @@ def kick_to_velocity(me, pos, vel, heading, want_vx, want_vy, c, out):
 
 
 @kernel
+def accelerate_to_velocity(me, pos, vel, heading, want_vx, want_vy, c, out):
+  """Fills `out` with the framework's `accelerateBallToVelocity(want)`: the kick that changes the
+  ball's velocity to (want_vx, want_vy) if one kick can (the change below ball_accel_max and
+  within full power); otherwise the full-power kick whose result points along `want`, its
+  sideways part cancelling the ball's own (as far as the kick reaches), only slower.
+  (`kick_to_velocity` instead kicks along the change, which leaves the ball off that line.)"""
+  ax, ay = want_vx - vel[0, 0], want_vy - vel[0, 1]
+  need = math.sqrt(ax * ax + ay * ay)
+  gain = kick_gain(me, pos, heading, c)
+  if need < c.ball_accel_max and need <= gain:
+    kick_accel(heading, ax, ay, gain, out)
+    return
+  aim = math.atan2(want_vy, want_vx)
+  across = -vel[0, 0] * math.sin(aim) + vel[0, 1] * math.cos(aim)   # the ball's speed across the aim
+  # asinDeg clamps its argument to [-1, 1].
+  angle = aim - math.asin(max(-1.0, min(1.0, across / gain)))
+  out[0], out[1] = KICK, 1.0
+  out[2] = server.wrap_angle(angle - heading) / math.pi
+
+
+@kernel
 def kick_to_spot(me, pos, vel, heading, x, y, c, out):
   """Fills `out` with the kick that puts the ball on (x, y) next cycle; returns the power fraction
   needed (> 1: one kick cannot)."""
@@ -54,7 +75,7 @@ def freeze_ball(me, pos, vel, heading, c, out):
   """Fills `out` with freezeBall's kick: stop the ball, or, if it would then lie out of easy
   reach of where the body will be (freeze_reach_fraction × the kickable radius), kick it
   toward the body instead, to freeze_fallback_fraction × the kickable radius (or
-  freeze_fallback_margin nearer than it is) from there."""
+  freeze_fallback_margin nearer than it is) from there, by `accelerate_to_velocity`."""
   ball_x, ball_y, ball_vx, ball_vy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
   need = kick_to_velocity(me, pos, vel, heading, 0.0, 0.0, c, out)
   left = max(0.0, 1.0 - 1.0 / need) if need > 0.0 else 0.0     # the speed a full kick leaves
@@ -66,7 +87,7 @@ def freeze_ball(me, pos, vel, heading, c, out):
   d = math.sqrt(bx * bx + by * by)
   r = min(c.freeze_fallback_fraction * c.kickable_radius, d - c.freeze_fallback_margin)
   x, y = (nx + r * bx / d, ny + r * by / d) if d > 0.0 else (nx, ny)
-  kick_to_spot(me, pos, vel, heading, x, y, c, out)
+  accelerate_to_velocity(me, pos, vel, heading, x - ball_x, y - ball_y, c, out)
 
 
 @kernel

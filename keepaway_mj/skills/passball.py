@@ -16,7 +16,8 @@ ball stays kickable; they are not new decisions.
 import math
 
 from keepaway_mj.kernels import kernel
-from keepaway_mj.skills.kicking import freeze_ball, kick_close_to_body, kick_gain, kick_to_velocity
+from keepaway_mj.skills.kicking import (accelerate_to_velocity, freeze_ball, kick_close_to_body,
+                                        kick_gain)
 from keepaway_mj.skills.motion import kick_speed_to_travel
 
 # A pass to where the ball already is asks for no speed rather than dividing by zero.
@@ -34,12 +35,19 @@ def pass_speed(distance, c):
 def pass_ball(me, pos, vel, heading, to, pressed, c, out):
   """Fills `out` with object `me`'s kick this cycle of a pass to object `to`; returns True if it
   sends the ball on its way (False: a preparing kick).  `pressed`: an opponent is within
-  pass_pressed_range."""
-  ball_vx, ball_vy = vel[0, 0], vel[0, 1]
-  dx, dy = pos[to, 0] - pos[0, 0], pos[to, 1] - pos[0, 1]
+  pass_pressed_range of the ball."""
+  ball_x, ball_y, ball_vx, ball_vy = pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1]
+  dx, dy = pos[to, 0] - ball_x, pos[to, 1] - ball_y
   distance = max(math.sqrt(dx * dx + dy * dy), SHORTEST)
   ux, uy = dx / distance, dy / distance
   speed = pass_speed(distance, c)
+  # kickTo: a ball that would pass through where the body will be next cycle is aimed to
+  # stop short of the body, or to pass beyond it, along the same line.
+  nx, ny = pos[me, 0] + vel[me, 0], pos[me, 1] + vel[me, 1]
+  if (nx - ball_x - ux * speed) ** 2 + (ny - ball_y - uy * speed) ** 2 < c.touch ** 2:
+    along = (pos[me, 0] - ball_x) * ux + (pos[me, 1] - ball_y) * uy    # the body's projection
+    along = abs(along)
+    speed = along - c.touch if speed < along else along + c.touch
   gain = kick_gain(me, pos, heading, c)
   if speed > c.ball_speed_max:
     # The fastest ball one kick can send this way: full power along the needed change.
@@ -53,12 +61,15 @@ def pass_ball(me, pos, vel, heading, to, pressed, c, out):
       else:
         _to_front(me, pos, vel, heading, c, out)
       return False
-    speed = c.ball_speed_max
-  need = kick_to_velocity(me, pos, vel, heading, ux * speed, uy * speed, c, out)
+    accelerate_to_velocity(me, pos, vel, heading, ux * speed, uy * speed, c, out)
+    return True
+  ax, ay = ux * speed - ball_vx, uy * speed - ball_vy
+  need = math.sqrt(ax * ax + ay * ay) / gain
   margin = c.pass_power_margin_pressed if pressed else c.pass_power_margin
   if need > margin:
     _to_front(me, pos, vel, heading, c, out)
     return False
+  accelerate_to_velocity(me, pos, vel, heading, ux * speed, uy * speed, c, out)
   return True
 
 

@@ -83,7 +83,9 @@ class Constants(NamedTuple):
   intercept_line_factor: float
   intercept_backward_range: float
   hold_range_near: float
+  intercept_line_near_factor: float
   hold_range_far: float
+  intercept_line_far_factor: float
   mark_fraction: float
   hold_ratio: float
   taker_hold_ratio: float

@@ -12,7 +12,7 @@ from keepaway_mj.skills.close_interception import intercept_close
 from keepaway_mj.skills.gotoball import KEEPERS_FORWARD, TAKERS_FORWARD, go_to_ball
 from keepaway_mj.skills.interception import intercept, intercept_ball
 from keepaway_mj.skills.motion import ball_after
-from keepaway_mj.skills.movement import move_to
+from keepaway_mj.skills.movement import move_command, move_to
 from test_skills import C, KICKABLE, ME, beliefs, field, fresh_chase, send, true_state
 
 INTERCEPTIONS = [  # me, heading, ball, ball velocity, my velocity
@@ -243,3 +243,18 @@ def test_an_interception_dashes_to_a_point_near_the_body_line():
   assert out[0] == TURN
   move_to(0.0, 0.0, 0.0, 0.0, 0.0, 3.0, 1.2, True, C, out)      # 1.2 m off: turn
   assert out[0] == TURN
+
+
+@pytest.mark.parametrize("ahead,off,expected", [
+    (25.0, 3.1, DASH), (25.0, 3.4, TURN),     # beyond 20 m: 3 × 1.085 = 3.255 m
+    (15.0, 2.1, DASH), (15.0, 2.3, TURN),     # beyond 10 m: 2 × 1.085 = 2.17 m
+    (6.0, 0.95, DASH), (6.0, 1.0, TURN)])     # within 10 m: 0.9 × 1.085 = 0.9765 m
+def test_an_interception_far_away_tolerates_the_frameworks_body_line_distance(ahead, off, expected):
+  # predictCommandTurnTowards turns while the point lies more than dRatioTurn × the maximal
+  # kick distance off the body line: dRatioTurn 0.9, 2 beyond 10 m and 3 beyond 20 m
+  # (not 2 × and 3 × 0.9, as we had: takers turned while the framework's dashed after
+  # a long pass, 2% of their cycles then).
+  n = 25
+  out = np.zeros(4)
+  move_command(0.0, 0.0, 0.0, 0.0, 0.0, ahead, off, n, C, out)
+  assert out[0] == expected

@@ -32,14 +32,14 @@ def dash_along(heading, vx, vy, distance, c, out):
 @kernel
 def body_line_tolerance(distance, c):
   """How far off the body line a point may lie before an interception turns toward it:
-  intercept_line_factor × the kickable radius, doubled beyond hold_range_near and tripled
-  beyond hold_range_far (strictly beyond, as `predictCommandTurnTowards` has it)."""
-  tol = c.intercept_line_factor * c.kickable_radius
+  predictCommandTurnTowards' dRatioTurn × the kickable radius, the ratio
+  intercept_line_factor (0.9) up to hold_range_near, intercept_line_near_factor (2) beyond it
+  and intercept_line_far_factor (3) beyond hold_range_far (strictly beyond)."""
   if distance > c.hold_range_far:
-    return 3.0 * tol
+    return c.intercept_line_far_factor * c.kickable_radius
   if distance > c.hold_range_near:
-    return 2.0 * tol
-  return tol
+    return c.intercept_line_near_factor * c.kickable_radius
+  return c.intercept_line_factor * c.kickable_radius
 
 
 @kernel

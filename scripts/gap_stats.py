@@ -36,7 +36,8 @@ def ours(policy: str, vision: str, episodes: int, seed: int) -> dict:
   env = tasks.load(seed=seed, vision=vision)
   t = env.task
   team = Team(t.keepers, t.takers, t.config["region"],
-              policies.make(policy, t.keepers, t.takers, seed=seeding.derive(seed, "policy")))
+              policies.make(policy, t.keepers, t.takers, seed=seeding.derive(seed, "policy")),
+              fullstate=vision == "full")
   rows, counts, episode = [], np.zeros((5, 3), int), [0]
   reasons = []
 

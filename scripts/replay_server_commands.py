@@ -20,7 +20,7 @@ rcg, rcl, kwy, n = sys.argv[1:5]; n = int(n)
 data = sr.read_game_log(rcg,kwy,n); spans=sr._episodes(kwy,n)
 cmds=s.read_commands(rcl,int(data["cycle"][-1]))
 env = kt.load(seed=0, vision="full", noise=False); task=env.task
-team = Team(3, 2, 20.0, policies.make("hand-2005", 3, 2, seed=1))
+team = Team(3, 2, 20.0, policies.make("hand-2005", 3, 2, seed=1), fullstate=True)
 kind=collections.defaultdict(lambda:[0,0]); args=collections.defaultdict(list)
 cycle, episode = data["cycle"], data["episode"]
 for i in range(len(cycle) - 1):

@@ -21,27 +21,31 @@ from keepaway_mj.decisions.state_variables import count as state_variables_count
 from keepaway_mj.decisions.state_variables import state_variables
 from keepaway_mj.kernels import kernel
 from keepaway_mj.skills import DECIDE, FIND_BALL, GETOPEN, GOTOBALL, HOLD, PASS
-from keepaway_mj.skills import worldmodel
+from keepaway_mj.skills import fastest, worldmodel
 from keepaway_mj.skills.getopen import get_open_command
 from keepaway_mj.server import NONE
 from keepaway_mj.skills.gotoball import KEEPERS_FORWARD, go_to_ball, nearest_known_distance
 from keepaway_mj.skills.holdball import hold_ball
 from keepaway_mj.skills.interception import intercept
 from keepaway_mj.skills.look import align_neck, neck_toward, scan_neck, search_ball
+from keepaway_mj.skills.motion import ball_after
 from keepaway_mj.skills.passball import pass_ball
 from keepaway_mj.skills import taker
 from keepaway_mj.skills.taker import nearest
 
 
 @kernel
-def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, passing_to, chase, c,
-                    out):
+def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, passing_to, chase,
+                    fullstate, c, out):
   """Figure 2 for one forward, keeper object `me`: fills `out`; returns its skill.
 
   `passing_to` holds the target object of a pass under way, or −1; it is cleared
   once the ball is out of the passer's reach.  A teammate's interception is judged from
   its body direction as last seen (`facing`), or as if it faced the ball if never seen.
   `chase` is this forward's interception memory (`interception.intercept_ball`).
+  `fullstate` (full vision): as the framework's keeper under fullstate, a kickable ball is
+  a decision step whoever else has it too, and who gets to the ball first and where a
+  pass will come from are the framework's (`skills.fastest`).
   """
   i = me - 1
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
@@ -62,6 +66,9 @@ def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, passing_
       scan_neck(me, pos, conf, heading, neck, speed, c, out)
       return PASS
     passing_to[i] = -1
+  if fullstate:
+    return _fullstate_forward(me, pos, vel, conf, heading, neck, keepers, chase, my_d <= r2,
+                              ball_angle, speed, c, out)
   mate_has = False
   for j in range(1, keepers + 1):
     d = (pos[j, 0] - bx) ** 2 + (pos[j, 1] - by) ** 2
@@ -94,6 +101,31 @@ def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, passing_
   go_to_ball(me, pos, vel, heading, KEEPERS_FORWARD, opp_distance, chase, c, out)
   neck_toward(heading, neck, speed, ball_angle, c, out)
   return GOTOBALL
+
+
+@kernel
+def _fullstate_forward(me, pos, vel, conf, heading, neck, keepers, chase, kickable, ball_angle,
+                       speed, c, out):
+  """`forward_command` after the pass under way, under fullstate: `KeepawayPlayer::keeper`.
+  A kickable ball is a decision step; else the agent intercepts if it is the fastest
+  teammate (`fastest.fastest_teammate`), and otherwise gets open for a pass from
+  `fastest.pass_origin` of the fastest."""
+  if kickable:
+    out[0], out[1], out[2] = NONE, 0.0, 0.0
+    scan_neck(me, pos, conf, heading, neck, speed, c, out)
+    return DECIDE
+  who, _ = fastest.fastest_teammate(me, pos, vel, heading, conf, keepers, c)
+  if who == me:
+    opp_distance = nearest_known_distance(pos, conf, pos[me, 0], pos[me, 1], keepers + 1,
+                                          pos.shape[0], c)
+    go_to_ball(me, pos, vel, heading, KEEPERS_FORWARD, opp_distance, chase, c, out)
+    neck_toward(heading, neck, speed, ball_angle, c, out)
+    return GOTOBALL
+  if who > 0:
+    ox, oy = fastest.pass_origin(who, me, pos, vel, heading, c)
+  else:      # nobody: predictNrCyclesToObject(OBJECT_ILLEGAL, BALL) is 101
+    ox, oy = ball_after(pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1], fastest.TOO_FAR, c)
+  return _get_open(me, pos, vel, heading, neck, speed, ox, oy, keepers, c, out)
 
 
 @kernel
@@ -138,7 +170,8 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepe
     rows[i, :] = 0.0
     if i < keepers:
       m.modes[i] = forward_command(me, pos, vel, w.heading[i], w.confidence[i], heading[i],
-                                   neck[i], keepers, m.passing_to, chase[i], c, rows[i])
+                                   neck[i], keepers, m.passing_to, chase[i], m.fullstate[0] != 0, c,
+                                   rows[i])
       if m.modes[i] == DECIDE:
         m.states[i], m.teammates[i] = state_variables(pos, me, keepers)
         deciding += 1
@@ -222,6 +255,7 @@ def _memory_dtype(keepers: int, takers: int) -> np.dtype:
       ("states", np.float64, (keepers, state_variables_count(keepers, takers))),
       ("teammates", np.int64, (keepers, keepers - 1)),
       ("chase", np.float64, (players, 3)),
+      ("fullstate", np.int64, (1,)),
       ("command", np.int64, (players,)), ("power", np.float64, (players,)),
       ("direction", np.float64, (players,)), ("neck", np.float64, (players,))])
 
@@ -244,12 +278,16 @@ class Team:
     policy: a `DecisionPolicy`, asked at every decision step (None: the caller decides,
       as the gymnasium adapter does).
     takers_strategy: a name in `keepaway_mj.skills.taker.TAKERS`.
+    fullstate: the players see everything every cycle (vision "full"): the keepers then
+      judge who gets to the ball first as the framework's do under fullstate
+      (`skills.fastest`).
   """
 
   def __init__(self, keepers: int, takers: int, region: float, policy,
-               takers_strategy: str = taker.DEFAULT):
+               takers_strategy: str = taker.DEFAULT, fullstate: bool = False):
     self.keepers, self.takers, self.region, self.policy = keepers, takers, region, policy
     self.takers_strategy = takers_strategy
+    self.fullstate = bool(fullstate)
     self._takers = taker.number(takers_strategy)
     players = keepers + takers
     self.c = constants.make(region)
@@ -260,6 +298,7 @@ class Team:
     self.modes, self.rows, self.passing_to = m["modes"], m["rows"], m["passing_to"]
     self.states, self.teammates = m["states"], m["teammates"]
     self.passing_to[:] = -1
+    m["fullstate"][0] = int(self.fullstate)
     self.chase = m["chase"]
     self._forget_chases()
     self.action = {"command": m["command"], "power": m["power"], "direction": m["direction"],
@@ -269,7 +308,8 @@ class Team:
     # Its arrays are views into two records, which a copy (pickle, deepcopy) would part
     # from them; the copy rebuilds them on its own records, in the shared dtypes.
     state = dict(args=(self.keepers, self.takers, self.region, self.policy,
-                       self.takers_strategy), memory=self.memory, world=self.world.record)
+                       self.takers_strategy, self.fullstate), memory=self.memory,
+                 world=self.world.record)
     if hasattr(self, "_heading"):
       state.update(heading=self._heading, neck=self._neck)
     return state

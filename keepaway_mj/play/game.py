@@ -31,5 +31,7 @@ class Game:
 
   def team(self, policy) -> Team:
     """Both sides: the forwards with the decision `policy` (None: the caller decides), the
-    defenders with the takers' strategy."""
-    return Team(self.keepers, self.takers, float(self.region), policy, self.takers_strategy)
+    defenders with the takers' strategy; under full vision the keepers play as the
+    framework's do under fullstate (`Team`'s `fullstate`)."""
+    return Team(self.keepers, self.takers, float(self.region), policy, self.takers_strategy,
+                fullstate=self.vision == "full")

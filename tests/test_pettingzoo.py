@@ -143,7 +143,7 @@ def test_render_mode_and_numpy_sizes():
     KeepawayParallelEnv(keepers=200)
 
 
-# keepaway_mj_v1: a cycle limit by default, finite observation bounds, flat actions.
+# keepaway_mj_v2: a cycle limit by default, finite observation bounds, flat actions.
 
 def decoded(flat):
   """The dict action a flat one stands for, decoded here as the card describes it."""
@@ -208,9 +208,9 @@ def test_the_observation_bounds_come_from_the_field_and_the_physics():
   assert space.shape == (len(names),) == (48,) and np.isfinite([space.low, space.high]).all()
   bound = dict(zip(names, space.high))
   assert bound["position.ball.x"] == bound["self_position.y"] == 25.0
-  assert bound["velocity.ball.x"] == pytest.approx(0.94 * 2.7 * (1 + 0.05 * math.sqrt(2)))
+  assert bound["velocity.ball.x"] == pytest.approx(0.94 * 2.7 * (1 + 0.05))
   assert bound["velocity.taker_1.y"] == bound["self_velocity.x"] == pytest.approx(
-      0.4 * 1.0 * (1 + 0.1 * math.sqrt(2)))
+      0.4 * 1.0 * (1 + 0.1))
   assert bound["heading.keeper_2"] == math.pi and bound["self_neck"] == math.pi / 2
   assert bound["visible.ball"] == 1 and bound["age.ball"] == params.FRAMEWORK.confidence_cycles
   assert dict(zip(names, space.low))["age.ball"] == 0.0
@@ -346,7 +346,7 @@ def test_the_card_tells_the_version_and_the_defaults_the_code_has():
   from keepaway_mj.adapters.keepers_env import KeepersParallelEnv
   for name in (KeepawayParallelEnv.metadata["name"], KeepersParallelEnv.metadata["name"]):
     assert f"`{name}`" in card
-  assert KeepawayParallelEnv.metadata["name"] == "keepaway_mj_v1"
+  assert KeepawayParallelEnv.metadata["name"] == "keepaway_mj_v2"
   assert f"max_cycles` = {MAX_CYCLES:,} cycles by default" in card
   flat = card[card.index('actions="flat"`: one'):]            # the flat action's table, in order
   places = [flat.find(f"`{name}`") for name in FLAT_ACTION_NAMES]

@@ -15,7 +15,7 @@ from keepaway_mj.views import frames
 
 
 class KeepawayEnv(gymnasium.Env):
-  """Keepaway at the paper's decision level: `gymnasium.make("keepaway_mj/Keepaway-v0")`.
+  """Keepaway at the paper's decision level: `gymnasium.make("keepaway_mj/Keepaway-v1")`.
 
   ## Description
 
@@ -23,7 +23,7 @@ class KeepawayEnv(gymnasium.Env):
   (Stone, Sutton & Singh 2001). Each `step` is one decision of the keeper with the ball (the
   paper's decision step): hold it or pass it. The framework's skills play everyone else, and
   that keeper's moves, until the next decision step of any keeper or the episode's end.
-  `import keepaway_mj` registers the id; `gymnasium.make("keepaway_mj:keepaway_mj/Keepaway-v0")`
+  `import keepaway_mj` registers the id; `gymnasium.make("keepaway_mj:keepaway_mj/Keepaway-v1")`
   works without the import.
 
   ## Action space
@@ -88,6 +88,12 @@ class KeepawayEnv(gymnasium.Env):
 
   ## Version history
 
+  - v1 (keepaway-mj 0.3.0): the server's movement noise (a polar draw, half the old variance),
+    its collision split (EPS and widening) and the framework's skills where a replay of the
+    real server's game showed ours differed (PassBall's pass speed and full-power kicks, the
+    second taker's turn, dashes toward a point, the takers' HoldBall, the interception's
+    tolerance, and, with full vision, who is fastest to the ball): the same spaces, longer
+    episodes (see CHANGELOG.md, 0.3.0).
   - v0: the first release (keepaway-mj 0.1.0); unchanged in 0.2.0.
   """
 

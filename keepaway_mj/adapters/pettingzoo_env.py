@@ -59,8 +59,8 @@ MAX_CYCLES = round(params.COACH.half_time_s / params.TIMING.cycle_s)
 
 def speed_bound(body: params.Body) -> float:
   """The fastest stored speed one cycle leaves (m/cycle): the speed cap, the most movement noise
-  can add to it (±rand·|v| per component, so √2·rand·|v|), then the decay."""
-  return body.decay * body.speed_max * (1.0 + math.sqrt(2.0) * body.rand)
+  can add to it (a length of at most rand·|v|), then the decay."""
+  return body.decay * body.speed_max * (1.0 + body.rand)
 
 
 def observation_bounds(keepers: int, takers: int, region: float) -> np.ndarray:
@@ -89,7 +89,7 @@ def observation_bounds(keepers: int, takers: int, region: float) -> np.ndarray:
 class KeepawayParallelEnv(ParallelEnv):
   """Every player of the keepaway task as a PettingZoo agent, acting every cycle."""
 
-  metadata = {"name": "keepaway_mj_v1", "render_modes": ["rgb_array"], "render_fps": frames.FPS}
+  metadata = {"name": "keepaway_mj_v2", "render_modes": ["rgb_array"], "render_fps": frames.FPS}
 
   def __init__(self, keepers: int = Game.keepers, takers: int = Game.takers,
                region: float = Game.region, vision: str = Game.vision, noise: bool = Game.noise,

@@ -39,6 +39,7 @@ REFERENCE = {
     "back_dash_rate": 1.0, "min_dash_power": -100, "game_logging": 0, "text_logging": 0,
 }
 FULLSTATE = {"fullstate_l": 1, "fullstate_r": 1}
+CONE = {"visible_angle": 90}      # our vision "limited": the server's own 90-degree cone
 KEEPERS, TAKERS = 3, 2
 POLICIES = ("hold", "rand", "hand")
 
@@ -178,9 +179,10 @@ def main():
   p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
   p.add_argument("--policy", choices=POLICIES, default="hand",
                  help="the keepers' policy (-q); the takers always play -q hand (default hand)")
-  p.add_argument("--vision", choices=("quantised", "full"), default="quantised",
+  p.add_argument("--vision", choices=("quantised", "full", "limited"), default="quantised",
                  help="quantised: the server's 360-degree quantised sees (the framework's "
-                      "keepaway.sh); full: fullstate_l=1 fullstate_r=1 (default quantised)")
+                      "keepaway.sh); full: fullstate_l=1 fullstate_r=1; limited: "
+                      "visible_angle=90, quantised sees in a 90-degree cone (default quantised)")
   p.add_argument("--episodes", type=int, default=200, help="stop after this many (default 200)")
   p.add_argument("--out", required=True, help="folder for the .kwy and the logs")
   p.add_argument("--name", default="keepaway", help="log file name stem (default keepaway)")
@@ -214,8 +216,7 @@ def main():
 
   port, coach_port, olcoach_port = free_udp_ports(3)
   options = dict(REFERENCE)
-  if args.vision == "full":
-    options.update(FULLSTATE)
+  options.update({"full": FULLSTATE, "limited": CONE}.get(args.vision, {}))
   options.update(port=port, coach_port=coach_port, olcoach_port=olcoach_port,
                  keepaway_log_dir=out, keepaway_log_fixed=1, keepaway_log_fixed_name=args.name)
   if args.game_log:

@@ -55,3 +55,18 @@ def test_no_command_rejected_and_loopback_only(hold_game):
   if run["loopback"]["ok"] is not None:
     assert run["loopback"]["ok"], run["loopback"]["sockets"]
     assert len(run["loopback"]["sockets"]) >= 6      # the server's 3 + 5 clients' at least
+
+
+def test_the_cone_is_the_servers_own_90_degrees(tmp_path, server_bin):
+  """`--vision limited` plays the server's 90° cone (visible_angle=90, quantised sees) to its
+  end; the reference's 360° stays for the other visions."""
+  r = subprocess.run([sys.executable, RUN, "--policy", "hold", "--vision", "limited",
+                      "--episodes", "5", "--out", str(tmp_path), "--bin", server_bin,
+                      "--timeout", "300"], capture_output=True, text=True)
+  assert r.returncode == 0, r.stdout + r.stderr
+  with open(tmp_path / "run.json") as f:
+    run = json.load(f)
+  options = [a for a in run["server_command"] if a.startswith("server::")]
+  assert "server::visible_angle=90" in options and "server::visible_angle=360" not in options
+  assert not any(a.startswith("server::fullstate") for a in options)
+  assert len(kwy.read(tmp_path / "keepaway.kwy")[0]) == 5

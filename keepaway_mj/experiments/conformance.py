@@ -31,7 +31,7 @@ from keepaway_mj.records import kwy
 
 # Our policy -> the framework player's -q policy that plays the same rule.
 FRAMEWORK = {"hold": "hold", "random": "rand", "hand-2005": "hand"}
-VISIONS = ("quantised", "full")      # the visions both sides have, named alike
+VISIONS = ("quantised", "full", "limited")      # the visions both sides have, named alike
 RUNNER = pathlib.Path(__file__).resolve().parents[2] / "server" / "run.py"
 SAME = 0.05          # Welch's p at or above which a row's verdict is "same"
 CYCLE_S = params.TIMING.cycle_s
@@ -44,7 +44,8 @@ class ConformanceConfig(Config):
   policy: tuple[str, ...] = option((), "a policy to compare, repeatable (default: "
                                    f"{', '.join(FRAMEWORK)})", metavar="NAME")
   vision: str = option("quantised", "quantised: the server's sees; full: its fullstate "
-                       "(with our 'opp has it' patch)", choices=VISIONS)
+                       "(with our 'opp has it' patch); limited: its sees in a 90° cone "
+                       "(visible_angle=90)", choices=VISIONS)
   episodes: int = option(500, "episodes of each policy on each side", positive=True)
   seed: int = seed_option()
   out: str = option("results/conformance", "the results folder", path="folder")

@@ -83,6 +83,19 @@ def find_bin(explicit):
   return d
 
 
+def message_log_name(k):
+  """The file player k (keepers first, then takers) logs its server messages to."""
+  return f"keeper{k + 1}.msg" if k < KEEPERS else f"taker{k - KEEPERS + 1}.msg"
+
+
+def with_message_log(cmd, folder, k):
+  """`cmd` logging every server message (level 1: SenseHandler.cc analyzeMessage logs each as
+  it arrives) and its ball velocity after each see (level 458, WorldModelUpdate.cc
+  calculateStateBall's "final ball vel"), with main.cc's `-l 1,458 -o FILE`."""
+  return cmd if folder is None else cmd + ["-l", "1,458", "-o", os.path.join(
+      folder, message_log_name(k))]
+
+
 def episode_lines(path):
   """The complete episode lines of a server .kwy (comments skipped), as raw strings."""
   try:
@@ -189,6 +202,10 @@ def main():
   p.add_argument("--game-log", action="store_true",
                  help="also keep the game log (NAME.rcg: version 5, uncompressed)")
   p.add_argument("--text-log", action="store_true", help="also keep the message log (NAME.rcl)")
+  p.add_argument("--player-log", metavar="DIR",
+                 help="each player logs every message the server sends it and its ball "
+                      "velocity after each see (`-l 1,458 -o`) to DIR/keeper1..3.msg, "
+                      "taker1..2.msg")
   p.add_argument("--timeout", type=float, default=3600,
                  help="give up after this many wall-clock seconds (default 3600)")
   p.add_argument("--bin", help="folder with rcssserver and keepaway_player (default: "
@@ -238,6 +255,11 @@ def main():
   common = ["-h", "127.0.0.1", "-p", str(port), "-k", str(KEEPERS), "-j", str(TAKERS), "-e", "0"]
   keeper_cmd = unbuffered + [player] + common + ["-t", "keepers", "-q", args.policy]
   taker_cmd = unbuffered + [player] + common + ["-t", "takers", "-q", "hand"]
+  player_log = args.player_log and os.path.abspath(args.player_log)
+  if player_log:
+    os.makedirs(player_log, exist_ok=True)
+    if any(os.path.exists(os.path.join(player_log, message_log_name(k))) for k in range(5)):
+      raise SystemExit(f"error: {player_log} holds message logs; choose another --player-log")
 
   # The server reads (and creates) its configuration files in ~/.rcssserver or
   # $RCSS_CONF_DIR: give it a fresh, empty one, so nothing outside these settings counts.
@@ -313,10 +335,10 @@ def main():
     else:
       wait_for(lambda: udp_bound(port), 20, "the server to bind its port")
     for i in range(KEEPERS):     # the first team to connect plays on the left: keepers first
-      spawn(keeper_cmd, f"keeper{i + 1}.log")
+      spawn(with_message_log(keeper_cmd, player_log, i), f"keeper{i + 1}.log")
     wait_for(lambda: server_log().count("player (keepers ") >= KEEPERS, 20, "the keepers")
     for i in range(TAKERS):
-      spawn(taker_cmd, f"taker{i + 1}.log")
+      spawn(with_message_log(taker_cmd, player_log, KEEPERS + i), f"taker{i + 1}.log")
     wait_for(lambda: server_log().count("player (takers ") >= TAKERS, 20, "the takers")
 
     last = time.time()
@@ -376,6 +398,7 @@ def main():
       "ports": {"port": port, "coach_port": coach_port, "olcoach_port": olcoach_port},
       "loopback": sockets, "rejected_commands": illegal, "rejected_by_player": rejected,
       "missed_cycles": missed,
+      "player_log": player_log,
   })
   if lines:
     result["summary"] = summarise(lines)

@@ -7,10 +7,13 @@ Run only these with `pytest -m server`.
 """
 
 import json
+import math
 import os
+import re
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from keepaway_mj.records import kwy
@@ -70,3 +73,50 @@ def test_the_cone_is_the_servers_own_90_degrees(tmp_path, server_bin):
   assert "server::visible_angle=90" in options and "server::visible_angle=360" not in options
   assert not any(a.startswith("server::fullstate") for a in options)
   assert len(kwy.read(tmp_path / "keepaway.kwy")[0]) == 5
+
+
+@pytest.fixture(scope="module")
+def logged_game(tmp_path_factory, server_bin):
+  """5 episodes of Always Hold with quantised vision, with the game log and every player's
+  log of the server's messages (`--player-log`)."""
+  out = tmp_path_factory.mktemp("server_logged")
+  r = subprocess.run([sys.executable, RUN, "--policy", "hold", "--vision", "quantised",
+                      "--episodes", "5", "--out", str(out), "--bin", server_bin, "--timeout",
+                      "300", "--game-log", "--player-log", str(out / "msg")],
+                     capture_output=True, text=True)
+  assert r.returncode == 0, r.stdout + r.stderr
+  with open(out / "run.json") as f:
+    return out, json.load(f)
+
+
+def test_player_log_holds_each_players_messages(logged_game):
+  """Each player's file holds the server's init (its side and number: keepers on the left,
+  takers on the right), a sense_body and a see every cycle or two."""
+  out, run = logged_game
+  assert run["player_log"] == str(out / "msg")
+  players = set()
+  for name in ("keeper1", "keeper2", "keeper3", "taker1", "taker2"):
+    with open(out / "msg" / f"{name}.msg", errors="replace") as f:
+      text = f.read()
+    init = re.search(r"\(init ([lr]) (\d+) ", text)
+    assert init and init.group(1) == ("l" if name.startswith("keeper") else "r"), name
+    players.add((init.group(1), int(init.group(2))))
+    senses, sees = text.count("(sense_body "), text.count("(see ")
+    assert senses > 100 and 0.5 * senses < sees < 0.8 * senses, (name, senses, sees)
+  assert players == {("l", 1), ("l", 2), ("l", 3), ("r", 1), ("r", 2)}
+
+
+def test_player_log_sees_match_the_game_log(logged_game):
+  """The logged sees, read as our world model reads them, put the ball where the game log
+  has it (a see stamped t is the state of show t; a cycle off gives about 1.3 m)."""
+  from keepaway_mj.experiments import see_replay
+  out, _ = logged_game
+  data = see_replay.read(out / "keepaway.rcg", out / "keepaway.kwy", out / "msg", 4)
+  errors = []
+  for i, k in zip(*np.nonzero(~np.isnan(data["see"][:, :, 0, 0]))):
+    me = data["players"][i, k]
+    a = math.radians(me[4] + me[5] + data["see"][i, k, 0, 1])
+    d = data["see"][i, k, 0, 0]
+    errors.append(math.hypot(me[0] + d * math.cos(a) - data["ball"][i, 0],
+                             me[1] + d * math.sin(a) - data["ball"][i, 1]))
+  assert len(errors) > 200 and np.median(errors) < 0.6, (len(errors), np.median(errors))

@@ -1,0 +1,88 @@
+"""Our world model on the real soccer server's own sees, state by state.
+
+`tests/data/server_quantised_hand2005_sees.npz` is an extract of a game of rcssserver 19 with
+the keepaway framework's players under its 360° quantised vision (the reference settings,
+hand-coded 2005 keepers; `server/run.py --game-log --player-log`, 2026-12-23): 10 episodes,
+1,254 cycles, each cycle's true state from the game log and each player's see as the server
+sent it (its message log), with the framework's own ball velocity after each see (its log
+level 458).  The bounds are a little outside what this extract gives (in the comments) and
+near what 99 episodes of the same game gave (notes: /work/notes/s10/qreplay.md).
+"""
+
+import pathlib
+
+import numpy as np
+import pytest
+
+from keepaway_mj.experiments import see_replay
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+EXTRACT = ROOT / "tests" / "data" / "server_quantised_hand2005_sees.npz"
+
+
+@pytest.fixture(scope="module")
+def data():
+  return see_replay.load(EXTRACT)
+
+
+@pytest.fixture(scope="module")
+def replayed(data):
+  return see_replay.replay(data)
+
+
+def _median(result, stream, side, quantity):
+  v = result[stream]["errors"][side][quantity]
+  assert len(v) > 500, (stream, side, quantity, len(v))
+  return float(np.median(v)), float(np.percentile(v, 90))
+
+
+def test_the_server_sees_put_the_ball_and_players_where_they_were(replayed):
+  # Extract: keepers' ball 0.181 m median, 0.625 m 90%; takers' 0.171, 0.452; the keepers'
+  # teammates 0.374 m and opponents 0.250 m (players move unseen between sees).
+  median, p90 = _median(replayed, "server", "keeper", "ball")
+  assert 0.12 < median < 0.25 and p90 < 0.8, (median, p90)
+  assert _median(replayed, "server", "taker", "ball")[0] < 0.25
+  assert _median(replayed, "server", "keeper", "teammates")[0] < 0.5
+  assert _median(replayed, "server", "keeper", "opponents")[0] < 0.35
+
+
+def test_our_reading_of_the_velocity_is_the_frameworks(replayed):
+  # After a see the framework believes the ball's velocity within 0.039 m/cycle (median) and
+  # ours, from the same sees, within 0.042: the same reading of the distance and direction
+  # changes (the framework also averages with its prediction).
+  ours = _median(replayed, "server", "keeper", "ball_vel_see")[0]
+  framework = _median(replayed, "framework", "keeper", "ball_vel_see")[0]
+  assert 0.02 < framework < 0.06 and abs(ours - framework) < 0.3 * framework, (ours, framework)
+
+
+def test_our_vision_reports_velocities_more_exactly_than_the_server(replayed):
+  # Our quantised vision scales the true velocity by d_q/d; the server quantises the radial
+  # change to 0.02·d per cycle: 0.008 against 0.042 m/cycle after a see.  (The finding of
+  # the replay; if the vision takes the server's velocity report, this test must change.)
+  ours = _median(replayed, "ours", "keeper", "ball_vel_see")[0]
+  server = _median(replayed, "server", "keeper", "ball_vel_see")[0]
+  assert ours < 0.4 * server, (ours, server)
+
+
+def test_a_wrong_parse_shows(data):
+  # Directions read with the wrong sign: 6.6 m, not 0.17 m, for the ball in 3 episodes.
+  wrong = see_replay.replay(see_replay.first(data, 3), wrong_parse=True)
+  assert _median(wrong, "server", "keeper", "ball")[0] > 1.0
+
+
+@pytest.mark.parametrize("skill,floor", [("keeper HoldBall", 0.93), ("keeper GetOpen", 0.9),
+                                         ("keeper GoToBall", 0.78), ("taker GoToBall", 0.93)])
+def test_our_commands_on_the_server_sees(replayed, skill, floor):
+  # Extract: 97.4%, 93.4%, 84.5%, 96.1% (under fullstate the replay gives 96.5–100%: here
+  # each side's beliefs are its own).
+  cycles, share = replayed["server"]["agreement"][skill]
+  assert cycles >= 100 and share >= floor, (skill, cycles, share)
+
+
+def test_a_bad_extract_is_a_clear_error(tmp_path):
+  with pytest.raises(ValueError, match="holds no sees"):
+    see_replay.load(ROOT / "tests" / "data" / "server_fullstate_hand2005.npz")
+  bad = tmp_path / "cut.npz"
+  bad.write_bytes(EXTRACT.read_bytes()[:1000])
+  with pytest.raises(ValueError):
+    see_replay.load(bad)

@@ -5,8 +5,7 @@ the keepaway framework's players under its 360° quantised vision (the reference
 hand-coded 2005 keepers; `server/run.py --game-log --player-log`, 2026-12-23): 10 episodes,
 1,254 cycles, each cycle's true state from the game log and each player's see as the server
 sent it (its message log), with the framework's own ball velocity after each see (its log
-level 458).  The bounds are a little outside what this extract gives (in the comments) and
-near what 99 episodes of the same game gave (notes: /work/notes/s10/qreplay.md).
+level 458).  The bounds are a little outside what this extract gives (in the comments).
 """
 
 import pathlib

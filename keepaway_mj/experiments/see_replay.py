@@ -205,9 +205,12 @@ def replay(data: dict, policy: str = "hand-2005", wrong_parse: bool = False) -> 
   """Both world models through the log; see the module.  `wrong_parse` reads the server's
   directions with the wrong sign (a check that the errors can tell).
 
-  Returns {stream: {"keeper"/"taker": {quantity: array of errors}}, "agreement": {..}} for
-  the streams "server" and "ours"; quantities `ball` (m), `ball_vel` (m/cycle),
-  `ball_vel_moving` (true ball speed over 0.5 m/cycle), `teammates`, `opponents` (m).
+  Returns {stream: {"errors": {"keeper"/"taker": {quantity: array of errors}}, "agreement":
+  {skill: (cycles, share)}, "pairs": {skill: (4, 4) counts of (ours, the framework's) command,
+  `server_replay.COMMANDS`}}} for the streams "server", "ours" and "framework" (errors only);
+  quantities `ball` (m), `ball_vel` (m/cycle), `ball_vel_moving` (true ball speed over
+  0.5 m/cycle), `ball_vel_see` and `ball_vel_see_moving` (only the cycles of a see for which
+  the framework logged its belief), `teammates`, `opponents` (m).
   """
   c = constants.make(20.0)
   settings = vision._see_settings(math.pi)
@@ -217,6 +220,7 @@ def replay(data: dict, policy: str = "hand-2005", wrong_parse: bool = False) -> 
             for s in STREAMS}
   framework = data.get("framework_ball_vel", np.full(data["see"].shape[:2] + (2,), np.nan))
   same = {s: collections.defaultdict(lambda: [0, 0]) for s in STREAMS}
+  pairs = {s: collections.defaultdict(lambda: np.zeros((4, 4), int)) for s in STREAMS}
   decay = np.array([c["ball_decay"][0]] + [c["player_decay"][0]] * PLAYERS)[:, None]
   streams = {}
   sign = -1.0 if wrong_parse else 1.0
@@ -286,9 +290,11 @@ def replay(data: dict, policy: str = "hand-2005", wrong_parse: bool = False) -> 
           key = f"{side} {SKILL_NAMES[team.modes[k]]}"
           same[s][key][0] += 1
           same[s][key][1] += int(act["command"][k]) == sent[k]
+          pairs[s][key][int(act["command"][k]), sent[k]] += 1
   return {s: {"errors": {side: {q: np.array(v) for q, v in e.items()}
                          for side, e in errors[s].items()},
-              "agreement": {k: (n, m / n) for k, (n, m) in sorted(same[s].items())}}
+              "agreement": {k: (n, m / n) for k, (n, m) in sorted(same[s].items())},
+              "pairs": dict(pairs[s])}
           for s in STREAMS}
 
 
@@ -313,4 +319,10 @@ def format_report(result: dict) -> str:
       n, share = result[s]["agreement"].get(key, (0, math.nan))
       cells += [f"{n:,}", f"{100 * share:.1f}%"]
     lines.append(f"| {key} | " + " | ".join(cells) + " |")
+  lines += ["", "Where they differ, on the server's sees (ours → the framework's: cycles):", ""]
+  for key, m in sorted(result["server"]["pairs"].items()):
+    off = [(m[a, b], a, b) for a in range(4) for b in range(4) if a != b and m[a, b]]
+    names = server_replay.COMMANDS
+    lines.append(f"- {key}: " + ", ".join(f"{names[a]} → {names[b]} {n:,}"
+                                          for n, a, b in sorted(off, reverse=True)[:4]))
   return "\n".join(lines)

@@ -79,6 +79,11 @@ class Vision:
   dist_log_step: float = 0.1            # ln(d) is rounded to this step ...
   dist_step: float = 0.1                # ... then d to this many metres
   dir_step_deg: float = 1.0
+  # A seen object's velocity comes as changes relative to the seer (visualsenderplayer.cpp,
+  # QuantizeObservation::calcVel): the radial one as d_q * round(v_r / d, 0.02), the
+  # direction's as round(v_t / d in deg, 0.1), the server's default quantize_step_dir.
+  dist_chg_step: float = 0.02
+  dir_chg_step_deg: float = 0.1
 
 
 @dataclasses.dataclass(frozen=True)

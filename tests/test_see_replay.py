@@ -54,13 +54,16 @@ def test_our_reading_of_the_velocity_is_the_frameworks(replayed):
   assert 0.02 < framework < 0.06 and abs(ours - framework) < 0.3 * framework, (ours, framework)
 
 
-def test_our_vision_reports_velocities_more_exactly_than_the_server(replayed):
-  # Our quantised vision scales the true velocity by d_q/d; the server quantises the radial
-  # change to 0.02·d per cycle: 0.008 against 0.042 m/cycle after a see.  (The finding of
-  # the replay; if the vision takes the server's velocity report, this test must change.)
-  ours = _median(replayed, "ours", "keeper", "ball_vel_see")[0]
-  server = _median(replayed, "server", "keeper", "ball_vel_see")[0]
-  assert ours < 0.4 * server, (ours, server)
+def test_our_vision_reports_velocities_as_the_server_does(replayed):
+  # Our quantised vision's sees of the same true states, read by our world model, err on the
+  # ball's velocity as the server's own sees do: 0.0415 against 0.0415 m/cycle (median) after
+  # a see, 0.1145 against 0.1143 (90%).  Before 0.3.0 our vision scaled the true velocity by
+  # d_q/d and erred by only 0.008 (median).
+  for quantity in ("ball_vel_see", "ball_vel"):
+    ours = _median(replayed, "ours", "keeper", quantity)
+    server = _median(replayed, "server", "keeper", quantity)
+    for a, b in zip(ours, server):
+      assert abs(a - b) < 0.03 * b, (quantity, ours, server)
 
 
 def test_a_wrong_parse_shows(data):

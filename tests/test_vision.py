@@ -254,3 +254,21 @@ def test_other_players_body_directions_are_seen_rounded_to_a_degree_of_the_view(
   assert obs["heading"][0, 1] == 0.3
   full = first_see(positions, headings, necks=necks, vision=FullVision)
   np.testing.assert_array_equal(full["heading"][:, 1:], np.tile(headings, (3, 1)))
+
+
+def test_a_seen_velocity_is_the_servers_quantised_report():
+  """The server's see (QuantizeObservation::calcVel) gives the velocity relative to the seer,
+  as d_q·round(v_r / d, 0.02) and round(deg(v_t / d), 0.1); the framework turns it back along
+  the seen direction and adds its own velocity.  Seer at the origin moving (0.2, 0), the ball
+  10 m ahead moving (0.93, 0.5): v_r / d = 0.073 → 0.08, v_t / d = 2.865° → 2.9°; d_q = 10.0."""
+  positions = [[10.0, 0.0], [0.0, 0.0], [-6.0, 7.0]]
+  velocities = [[0.93, 0.5], [0.2, 0.0], [0.0, 0.0]]
+  obs = first_see(positions, [0.0, 0.0], velocities=velocities, vision=QuantisedVision)
+  dq = quantise_distance(10.0)
+  assert dq == pytest.approx(10.0, abs=1e-12)
+  expected = [0.2 + dq * 0.08, dq * math.radians(2.9)]
+  np.testing.assert_allclose(obs["velocity"][0, 0], expected, rtol=0, atol=1e-12)
+  # Not the true velocity scaled by d_q / d (1.0 here), which this vision gave before 0.3.0.
+  assert abs(obs["velocity"][0, 0, 0] - 0.93) > 0.05
+  # The seer's own slot is exact.
+  np.testing.assert_array_equal(obs["velocity"][0, 1], [0.2, 0.0])

@@ -35,8 +35,8 @@ time_limit (s; inf by default, as the paper's episodes), render_mode (None or
 "rgb_array": the overhead camera, needs MUJOCO_GL=egl or osmesa), takers_strategy (a
 name in `keepaway_mj.skills.taker.TAKERS`).
 
-Version history: v1 (keepaway-mj 0.3.0), the server's noise and collisions and the framework's
-skills where they differed (docs/envs/pettingzoo.md); v0, the first.
+Version history: v1 (keepaway-mj 0.3.0), the server's noise, collisions and see velocities and
+the framework's skills where they differed (docs/envs/pettingzoo.md); v0, the first.
 """
 
 import functools

@@ -18,7 +18,11 @@ first, then players (object i + 1 is agent i):
                                   exact, as sense_body reports them every cycle
 
 An agent's own slot always holds its exact state.  Velocities are the server's
-stored ones, after the decay.
+stored ones, after the decay; a see reports them as the server's see does: relative to
+the seer, the distance change as d_q·round(v_r/d, 0.02) and the direction change rounded
+to 0.1°/cycle, turned back along the seen direction and added to the seer's own velocity,
+as the framework's world model reads them.  (Objects sensed only by being within 3 m get
+the same; the server sends them none.)
 """
 
 import collections
@@ -69,6 +73,7 @@ def _see_kernel(cycle, sees, pos, vel, heading, neck, position, velocity, facing
   """Updates each seeing agent's perceptions of every other object in place; `see` holds the
   see's settings (`_see_settings`)."""
   half_cone, visible_distance, dir_step, log_step, step = see[0], see[1], see[2], see[3], see[4]
+  dist_chg_step, dir_chg_step = see[5], see[6]
   agents, objects = heading.shape[0], pos.shape[0]
   for i in range(agents):
     if not sees[i]:
@@ -86,9 +91,17 @@ def _see_kernel(cycle, sees, pos, vel, heading, neck, position, velocity, facing
       angle = np.rint(direction / dir_step) * dir_step + h
       position[i, j, 0] = px + dq * math.cos(angle)
       position[i, j, 1] = py + dq * math.sin(angle)
-      scale = dq / max(d, EPS)
-      velocity[i, j, 0] = vel[j, 0] * scale
-      velocity[i, j, 1] = vel[j, 1] * scale
+      # The see's velocity: changes of distance and direction relative to the seer,
+      # quantised, turned back along the seen direction and added to the seer's own
+      # velocity, as the framework reads them (WorldModelUpdate calculateVelocityDynamicObject).
+      dist_chg, dir_chg = 0.0, 0.0
+      if d > 0.0:
+        rvx, rvy = vel[j, 0] - vel[i + 1, 0], vel[j, 1] - vel[i + 1, 1]
+        dist_chg = dq * np.rint((rvx * dx + rvy * dy) / (d * d) / dist_chg_step) * dist_chg_step
+        dir_chg = np.rint((rvy * dx - rvx * dy) / (d * d) / dir_chg_step) * dir_chg_step
+      ca, sa = math.cos(angle), math.sin(angle)
+      velocity[i, j, 0] = vel[i + 1, 0] + dist_chg * ca - dir_chg * dq * sa
+      velocity[i, j, 1] = vel[i + 1, 1] + dist_chg * sa + dir_chg * dq * ca
       if j > 0:
         # The see's body facing direction, rounded to 1° like every direction.
         body = (heading[j - 1] - h + math.pi) % (2.0 * math.pi) - math.pi
@@ -131,9 +144,11 @@ class _Vision:
 
 def _see_settings(half_cone: float) -> np.ndarray:
   """`_see_kernel`'s settings in one array: half the cone, the always-sensed distance, the
-  direction step, and the distance's log step and step."""
+  direction step, the distance's log step and step, and the velocity's steps (the distance
+  change's relative step, the direction change's in rad)."""
   return np.array([half_cone, VISION.visible_distance, DIR_STEP, VISION.dist_log_step,
-                   VISION.dist_step])
+                   VISION.dist_step, VISION.dist_chg_step,
+                   math.radians(VISION.dir_chg_step_deg)])
 
 
 @kernel

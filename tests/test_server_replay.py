@@ -37,8 +37,10 @@ def replayed():
   return server_replay.replay(server_replay.load(EXTRACT), "hand-2005")
 
 
-AGREEMENT_FLOORS = [("keeper HoldBall", 0.99), ("keeper PassBall", 0.99),
-                    ("keeper GoToBall", 0.98), ("keeper GetOpen", 0.95), ("taker GoToBall", 0.98)]
+# The extract gives 99.7% for the keepers' GoToBall and 100.0% for the rest (0.3.0); 0.2.0's
+# skills gave 96.5% for GetOpen and 99.1–99.4% for the two GoToBalls.
+AGREEMENT_FLOORS = [("keeper HoldBall", 0.995), ("keeper PassBall", 0.995),
+                    ("keeper GoToBall", 0.99), ("keeper GetOpen", 0.995), ("taker GoToBall", 0.995)]
 
 
 @pytest.mark.parametrize("skill,floor", AGREEMENT_FLOORS)

@@ -36,7 +36,7 @@ def _median(result, stream, side, quantity):
 
 
 def test_the_server_sees_put_the_ball_and_players_where_they_were(replayed):
-  # Extract: keepers' ball 0.181 m median, 0.625 m 90%; takers' 0.171, 0.452; the keepers'
+  # Extract: keepers' ball 0.176 m median, 0.625 m 90%; takers' 0.169, 0.441; the keepers'
   # teammates 0.374 m and opponents 0.250 m (players move unseen between sees).
   median, p90 = _median(replayed, "server", "keeper", "ball")
   assert 0.12 < median < 0.25 and p90 < 0.8, (median, p90)
@@ -47,8 +47,8 @@ def test_the_server_sees_put_the_ball_and_players_where_they_were(replayed):
 
 def test_our_reading_of_the_velocity_is_the_frameworks(replayed):
   # After a see the framework believes the ball's velocity within 0.039 m/cycle (median) and
-  # ours, from the same sees, within 0.042: the same reading of the distance and direction
-  # changes (the framework also averages with its prediction).
+  # ours, from the same sees, within 0.038: the same reading of the distance and direction
+  # changes, averaged alike with the prediction (0.042 without the averaging).
   ours = _median(replayed, "server", "keeper", "ball_vel_see")[0]
   framework = _median(replayed, "framework", "keeper", "ball_vel_see")[0]
   assert 0.02 < framework < 0.06 and abs(ours - framework) < 0.3 * framework, (ours, framework)
@@ -56,9 +56,9 @@ def test_our_reading_of_the_velocity_is_the_frameworks(replayed):
 
 def test_our_vision_reports_velocities_as_the_server_does(replayed):
   # Our quantised vision's sees of the same true states, read by our world model, err on the
-  # ball's velocity as the server's own sees do: 0.0415 against 0.0415 m/cycle (median) after
-  # a see, 0.1145 against 0.1143 (90%).  Before 0.3.0 our vision scaled the true velocity by
-  # d_q/d and erred by only 0.008 (median).
+  # ball's velocity as the server's own sees do: 0.038 against 0.038 m/cycle (median) after
+  # a see, 0.109 against 0.109 (90%).  Before 0.3.0 our vision scaled the true velocity by
+  # d_q/d: 0.008 against 0.042 (median, without the averaging).
   for quantity in ("ball_vel_see", "ball_vel"):
     ours = _median(replayed, "ours", "keeper", quantity)
     server = _median(replayed, "server", "keeper", quantity)
@@ -75,7 +75,7 @@ def test_a_wrong_parse_shows(data):
 @pytest.mark.parametrize("skill,floor", [("keeper HoldBall", 0.93), ("keeper GetOpen", 0.9),
                                          ("keeper GoToBall", 0.78), ("taker GoToBall", 0.93)])
 def test_our_commands_on_the_server_sees(replayed, skill, floor):
-  # Extract: 97.4%, 93.4%, 84.5%, 96.1% (under fullstate the replay gives 96.5–100%: here
+  # Extract: 97.0%, 93.4%, 85.8%, 96.4% (under fullstate the replay gives 99.7–100%: here
   # each side's beliefs are its own).
   cycles, share = replayed["server"]["agreement"][skill]
   assert cycles >= 100 and share >= floor, (skill, cycles, share)

@@ -42,8 +42,8 @@ def update_without_ball(env, pos, vel, conf, kicked):
   obs_vel = np.repeat(truth_vel[None], players, 0)
   age = np.where(visible, 0.0, 1.0)
   facing = np.zeros((players, players + 1))
-  worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), age, kicked, env.task.keepers, C,
-                    pos, vel, facing, conf)
+  worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), age, kicked, env.task.keepers,
+                    False, C, pos, vel, facing, conf)
 
 
 @pytest.mark.parametrize("ball,ball_v", [((1.2, 0.0), (-1.5, 0.0)),      # a pass into the body
@@ -86,7 +86,7 @@ def see_all(env, pos, vel, conf):
   obs_vel = np.repeat(truth_vel[None], players, 0)
   facing = np.zeros((players, players + 1))
   worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), np.zeros(visible.shape),
-                    np.zeros((players, 2)), env.task.keepers, C, pos, vel, facing, conf)
+                    np.zeros((players, 2)), env.task.keepers, True, C, pos, vel, facing, conf)
 
 
 def test_a_seen_ball_an_opponent_can_kick_is_believed_at_rest():
@@ -119,3 +119,35 @@ def test_a_dead_reckoned_ball_that_reaches_an_opponent_is_believed_stopped():
     np.testing.assert_allclose(pos[taker, 0], (1.0, 0.0), atol=1e-9)
     np.testing.assert_array_equal(vel[taker, 0], (0.0, 0.0))
   np.testing.assert_allclose(vel[2, 0], (-1.5 * C["ball_decay"], 0.0), atol=1e-9)
+
+
+def see_ball(env, pos, vel, conf, seen_vel, fullstate):
+  """One cycle in which every agent sees everything where it is, the ball moving at
+  `seen_vel` (m/cycle) as the see reports it."""
+  players = env.task.players
+  visible = np.ones((players, players + 1), bool)
+  obs_pos = np.repeat(env.physics.positions()[None], players, 0)
+  obs_vel = np.zeros_like(obs_pos)
+  obs_vel[:, 0] = seen_vel
+  facing = np.zeros((players, players + 1))
+  worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), np.zeros(visible.shape),
+                    np.zeros((players, 2)), env.task.keepers, fullstate, C, pos, vel, facing,
+                    conf)
+  return vel[1, 0]          # keeper 2's belief: no one near the ball
+
+
+@pytest.mark.parametrize("seen,fullstate,expected", [
+    ((0.97, 0.02), False, (0.955, 0.01)),     # within 2·0.05·0.94 of the prediction: averaged
+    ((0.80, 0.00), False, (0.80, 0.00)),      # 0.14 off: a kick or a collision, taken as seen
+    ((0.97, 0.02), True, (0.97, 0.02)),       # a fullstate is taken as it comes
+    ((3.00, 0.00), False, (2.70, 0.00)),      # over (1 + 0.05)·2.7: the cap
+])
+def test_a_seen_ball_velocity_is_averaged_with_the_prediction_as_the_framework_does(
+    seen, fullstate, expected):
+  """`calculateStateBall`: a seen velocity within 2·ball_rand·|v| of the predicted v in both
+  components is averaged with it.  The belief was (1, 0), so the prediction is (0.94, 0)."""
+  env = field((5.0, 5.0), (0.0, 0.0))
+  pos, vel, conf = exact_beliefs(env)
+  vel[:, 0] = (1.0, 0.0) if seen[0] < 2.0 else (2.7, 0.0)
+  np.testing.assert_allclose(see_ball(env, pos, vel, conf, seen, fullstate), expected,
+                             atol=1e-12)

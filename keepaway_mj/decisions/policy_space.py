@@ -161,8 +161,8 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepe
   chase = m.chase
   for i in range(chase.shape[0]):
     chase[i, 2] += 1.0          # cycles since each player's last interception search
-  worldmodel.update(visible, obs_pos, obs_vel, obs_heading, age, w.kicked, keepers, c, w.position,
-                    w.velocity, w.heading, w.confidence)
+  worldmodel.update(visible, obs_pos, obs_vel, obs_heading, age, w.kicked, keepers,
+                    m.fullstate[0] != 0, c, w.position, w.velocity, w.heading, w.confidence)
   deciding = 0
   for i in range(heading.shape[0]):
     me = i + 1

@@ -24,8 +24,8 @@ from keepaway_mj.skills.motion import drift
 
 
 @kernel
-def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, c, pos, vel, facing,
-           conf):
+def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, fullstate, c, pos, vel,
+           facing, conf):
   """Advances every agent's beliefs (agents, objects, ...) by one cycle, in place.
 
   Args:
@@ -33,6 +33,8 @@ def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, c, pos,
       body directions are kept as last seen, with no prediction).
     kicked: (agents, 2) each agent's own kick acceleration of last cycle (m/cycle²).
     keepers: how many agents are keepers (they come first); the rest are takers.
+    fullstate: the observations are the exact state every cycle (vision "full"), taken as
+      they come, as the framework takes a fullstate message.
     c: `constants.make()`'s record.
   """
   agents, objects = age.shape
@@ -54,7 +56,8 @@ def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, c, pos,
     if math.isinf(age[i, 0]):
       pos[i, 0, :], vel[i, 0, :] = 0.0, 0.0
     else:
-      _ball(visible[i, 0], obs_pos[i, 0], obs_vel[i, 0], kicked[i], i + 1, c, pos[i], vel[i])
+      _ball(visible[i, 0], obs_pos[i, 0], obs_vel[i, 0], kicked[i], i + 1, fullstate, c, pos[i],
+            vel[i])
       first, last = (keepers + 1, objects) if i < keepers else (1, keepers + 1)
       own_kick = kicked[i, 0] != 0.0 or kicked[i, 1] != 0.0
       if not (own_kick and not visible[i, 0]):
@@ -87,20 +90,33 @@ def _opponent_has_it(seen, me, first, last, conf, c, pos, vel):
 
 
 @kernel
-def _ball(seen, seen_pos, seen_vel, kicked, me, c, pos, vel):
-  """One agent's ball belief: the see, or else its prediction by the server's motion (its own
-  kick, move, decay) and collision with the agent.
+def _ball(seen, seen_pos, seen_vel, kicked, me, fullstate, c, pos, vel):
+  """One agent's ball belief: its prediction by the server's motion (its own kick, move,
+  decay) and collision with the agent, and on a see the seen position and velocity.
 
-  (The framework averages a seen velocity with the prediction when they agree; on
-  our quantised see that measured worse, 7.0 s against 8.1 s for hand-coded.)
+  As the framework's see (`calculateStateBall`), a seen velocity within 2·ball_rand·|v| of
+  the predicted v in both components is averaged with it, and a speed over
+  (1 + ball_rand)·ball_speed_max set to the maximum; a fullstate is taken as it comes.
   """
+  px, py = pos[0, 0], pos[0, 1]
+  vx, vy = server.clip_norm(vel[0, 0] + kicked[0], vel[0, 1] + kicked[1], c.ball_speed_max)
+  pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1] = drift(px, py, vx, vy, c.ball_decay)
+  _own_collision(pos, vel, me, c)
   if seen:
     pos[0, 0], pos[0, 1] = seen_pos[0], seen_pos[1]
-    vel[0, 0], vel[0, 1] = seen_vel[0], seen_vel[1]
-    return
-  vx, vy = server.clip_norm(vel[0, 0] + kicked[0], vel[0, 1] + kicked[1], c.ball_speed_max)
-  pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1] = drift(pos[0, 0], pos[0, 1], vx, vy, c.ball_decay)
-  _own_collision(pos, vel, me, c)
+    tolerance = 2.0 * c.ball_rand * math.sqrt(vel[0, 0] ** 2 + vel[0, 1] ** 2)
+    if fullstate:
+      vel[0, 0], vel[0, 1] = seen_vel[0], seen_vel[1]
+      return
+    if abs(seen_vel[0] - vel[0, 0]) <= tolerance and abs(seen_vel[1] - vel[0, 1]) <= tolerance:
+      vel[0, 0], vel[0, 1] = (seen_vel[0] + vel[0, 0]) / 2.0, (seen_vel[1] + vel[0, 1]) / 2.0
+    else:
+      vel[0, 0], vel[0, 1] = seen_vel[0], seen_vel[1]
+    # A seen speed beyond what the noise allows is taken as the cap.
+    speed = math.sqrt(vel[0, 0] ** 2 + vel[0, 1] ** 2)
+    if speed > (1.0 + c.ball_rand) * c.ball_speed_max:
+      scale = c.ball_speed_max / speed
+      vel[0, 0], vel[0, 1] = vel[0, 0] * scale, vel[0, 1] * scale
 
 
 @kernel

@@ -89,11 +89,12 @@ class KeepawayEnv(gymnasium.Env):
   ## Version history
 
   - v1 (keepaway-mj 0.3.0): the server's movement noise (a polar draw, half the old variance),
-    its collision split (EPS and widening), its see's quantised velocity report and the
-    framework's skills where a replay of the real server's game showed ours differed (PassBall's
-    pass speed and full-power kicks, the second taker's turn, dashes toward a point, the takers'
-    HoldBall, the interception's tolerance, and, with full vision, who is fastest to the ball):
-    the same spaces, longer episodes (see CHANGELOG.md, 0.3.0).
+    its collision split (EPS and widening), its see's quantised velocity report, the framework's
+    averaging of a seen ball velocity and the framework's skills where a replay of the real
+    server's game showed ours differed (PassBall's pass speed and full-power kicks, the second
+    taker's turn, dashes toward a point, the takers' HoldBall, the interception's tolerance,
+    and, with full vision, who is fastest to the ball): the same spaces, longer episodes (see
+    CHANGELOG.md, 0.3.0).
   - v0: the first release (keepaway-mj 0.1.0); unchanged in 0.2.0.
   """
 

@@ -36,7 +36,7 @@ time_limit (s; inf by default, as the paper's episodes), render_mode (None or
 name in `keepaway_mj.skills.taker.TAKERS`).
 
 Version history: v1 (keepaway-mj 0.3.0), the server's noise, collisions and see velocities and
-the framework's skills where they differed (docs/envs/pettingzoo.md); v0, the first.
+the framework's world model and skills where they differed (docs/envs/pettingzoo.md); v0, the first.
 """
 
 import functools

@@ -1,7 +1,7 @@
 """Each agent's beliefs, built only from its own observations and its own commands.
 
 After the framework's world model: an object seen this cycle is believed where it
-was seen; one not seen is dead-reckoned from the belief of the cycle before (its
+was seen (a seen ball's velocity averaged with the prediction when they agree); one not seen is dead-reckoned from the belief of the cycle before (its
 stored velocity moves it, then decays), and the ball also gets the agent's own kick
 of last cycle, which the agent knows, and bounces off the agent by the server's
 collision rule if it ends overlapping it.  A ball an opponent can kick is believed

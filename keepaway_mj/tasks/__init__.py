@@ -100,11 +100,11 @@ range, raises `ValueError` naming it.
   first versions let players dash in any direction and dash, turn and kick at once).
 - 0.2.0: unchanged.
 - 0.3.0: the server's movement noise (a polar draw, half the old variance), its collision split
-  (EPS and widening), its see's quantised velocity report and the framework's skills where a
-  replay of the real server's game showed ours differed (PassBall's pass speed and full-power
-  kicks, the second taker's turn, dashes toward a point, the takers' HoldBall, the
-  interception's tolerance, and, with full vision, who is fastest to the ball): the same spaces,
-  longer episodes (see CHANGELOG.md, 0.3.0).
+  (EPS and widening), its see's quantised velocity report, the framework's averaging of a seen
+  ball velocity and the framework's skills where a replay of the real server's game showed ours
+  differed (PassBall's pass speed and full-power kicks, the second taker's turn, dashes toward a
+  point, the takers' HoldBall, the interception's tolerance, and, with full vision, who is
+  fastest to the ball): the same spaces, longer episodes (see CHANGELOG.md, 0.3.0).
 """
 
 from keepaway_mj.tasks.keepaway import DEFAULTS, TASKS, Environment, Keepaway, load, no_op

@@ -67,8 +67,9 @@ ball, then every player.
 
 - `vision="full"`: 360°, noise-free, every cycle (the paper's Section 6 setting).
 - `vision="limited"`: the server's 90° cone around body + neck, everything within 3 m,
-  distances quantised as the server does, directions rounded to 1°, a see every 150 ms (the
-  paper's Section 5 setting).
+  distances quantised as the server does, directions rounded to 1°, velocities as the
+  server's see reports them (quantised changes of distance and direction relative to the
+  seer), a see every 150 ms (the paper's Section 5 setting).
 - `vision="quantised"`: the framework's own setting, the same sees but 360°.
 
 The true state: `env.physics.positions()` (ball, then players), `velocities()` (after the

@@ -186,9 +186,9 @@ class LimitedVision(_Vision):
   every 150 ms.
 
   A see reports the state at the cycle boundary where it is read.  Distances are
-  quantised logarithmically and directions rounded to 1°; a perceived velocity is
-  the true one scaled by the same distance error (d_q/d), as the server's
-  distance-change report is.  Between sees each agent keeps its last perceptions.
+  quantised logarithmically and directions rounded to 1°; a perceived velocity is the
+  server's report, quantised changes of distance and direction relative to the seer (see
+  the module).  Between sees each agent keeps its last perceptions.
   """
 
   half_cone = HALF_CONE

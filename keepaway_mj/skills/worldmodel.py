@@ -98,25 +98,26 @@ def _ball(seen, seen_pos, seen_vel, kicked, me, fullstate, c, pos, vel):
   the predicted v in both components is averaged with it, and a speed over
   (1 + ball_rand)·ball_speed_max set to the maximum; a fullstate is taken as it comes.
   """
-  px, py = pos[0, 0], pos[0, 1]
-  vx, vy = server.clip_norm(vel[0, 0] + kicked[0], vel[0, 1] + kicked[1], c.ball_speed_max)
-  pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1] = drift(px, py, vx, vy, c.ball_decay)
-  _own_collision(pos, vel, me, c)
-  if seen:
+  if seen and fullstate:
     pos[0, 0], pos[0, 1] = seen_pos[0], seen_pos[1]
-    tolerance = 2.0 * c.ball_rand * math.sqrt(vel[0, 0] ** 2 + vel[0, 1] ** 2)
-    if fullstate:
-      vel[0, 0], vel[0, 1] = seen_vel[0], seen_vel[1]
-      return
-    if abs(seen_vel[0] - vel[0, 0]) <= tolerance and abs(seen_vel[1] - vel[0, 1]) <= tolerance:
-      vel[0, 0], vel[0, 1] = (seen_vel[0] + vel[0, 0]) / 2.0, (seen_vel[1] + vel[0, 1]) / 2.0
-    else:
-      vel[0, 0], vel[0, 1] = seen_vel[0], seen_vel[1]
-    # A seen speed beyond what the noise allows is taken as the cap.
-    speed = math.sqrt(vel[0, 0] ** 2 + vel[0, 1] ** 2)
-    if speed > (1.0 + c.ball_rand) * c.ball_speed_max:
-      scale = c.ball_speed_max / speed
-      vel[0, 0], vel[0, 1] = vel[0, 0] * scale, vel[0, 1] * scale
+    vel[0, 0], vel[0, 1] = seen_vel[0], seen_vel[1]
+    return
+  vx, vy = server.clip_norm(vel[0, 0] + kicked[0], vel[0, 1] + kicked[1], c.ball_speed_max)
+  pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1] = drift(pos[0, 0], pos[0, 1], vx, vy, c.ball_decay)
+  _own_collision(pos, vel, me, c)
+  if not seen:
+    return
+  pos[0, 0], pos[0, 1] = seen_pos[0], seen_pos[1]
+  tolerance = 2.0 * c.ball_rand * math.sqrt(vel[0, 0] ** 2 + vel[0, 1] ** 2)
+  if abs(seen_vel[0] - vel[0, 0]) <= tolerance and abs(seen_vel[1] - vel[0, 1]) <= tolerance:
+    vel[0, 0], vel[0, 1] = (seen_vel[0] + vel[0, 0]) / 2.0, (seen_vel[1] + vel[0, 1]) / 2.0
+  else:
+    vel[0, 0], vel[0, 1] = seen_vel[0], seen_vel[1]
+  # A seen speed beyond what the noise allows is taken as the cap.
+  speed = math.sqrt(vel[0, 0] ** 2 + vel[0, 1] ** 2)
+  if speed > (1.0 + c.ball_rand) * c.ball_speed_max:
+    scale = c.ball_speed_max / speed
+    vel[0, 0], vel[0, 1] = vel[0, 0] * scale, vel[0, 1] * scale
 
 
 @kernel

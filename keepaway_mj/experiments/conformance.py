@@ -28,10 +28,12 @@ from keepaway_mj.decisions.policies import POLICIES
 from keepaway_mj.experiments import benchmarks, figures, statistics
 from keepaway_mj.play.game import Game
 from keepaway_mj.records import kwy
+from keepaway_mj.tasks import vision
 
 # Our policy -> the framework player's -q policy that plays the same rule.
 FRAMEWORK = {"hold": "hold", "random": "rand", "hand-2005": "hand"}
-VISIONS = ("quantised", "full", "limited")      # the visions both sides have, named alike
+# Every vision of ours has its server counterpart in server/run.py --vision, named alike.
+VISIONS = tuple(vision.VISIONS)
 RUNNER = pathlib.Path(__file__).resolve().parents[2] / "server" / "run.py"
 SAME = 0.05          # Welch's p at or above which a row's verdict is "same"
 CYCLE_S = params.TIMING.cycle_s

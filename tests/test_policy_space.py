@@ -80,6 +80,37 @@ def test_a_multi_kick_pass_is_one_decision():
   assert env.physics.positions()[0, 0] > 3.0   # the ball went to keeper 1
 
 
+def test_a_pass_under_way_follows_the_teammate_ranked_kth_now():
+  # KeepawayPlayer::keeperWithBall follows a pass through by its action number, and
+  # interpretKeeperAction ranks the teammates again each cycle: Pass(1) decided toward
+  # keeper 1 goes to keeper 2 if keeper 2 is the nearer by the second kick.
+  env = tasks.load(noise=False, seed=0)
+  policy = AlwaysPass()
+  team = Team(3, 2, 20.0, policy)
+  positions = np.array([[-5.0, 1.0], [-5.0, 0.0], [9.5, 0.0], [9.5, -9.5], [-9.0, 9.0],
+                        [9.0, 9.0]])
+  step = placed(env, positions, np.zeros(5))
+  team.reset()
+  for forward in team.plan(step.observation):
+    team.carry_out(forward, policy.decide(team.states[forward], forward, env.task.cycle))
+  assert team.pass_rank[0] == 1 and team.teammates[0, 0] == 2     # keeper 1, 14.5 m away
+  moved = env.physics.positions().copy()
+  moved[3] = [7.0, -6.5]                                           # keeper 2 now 13.6 m away
+  place(env, moved)
+  step = env.step(team.send())
+  kicks = 1
+  while np.hypot(*(env.physics.positions()[0] - env.physics.positions()[1])) <= params.KICKABLE_RADIUS:
+    assert team.plan(step.observation) == []                       # no new decision
+    action = team.send()
+    kicks += action["command"][0] == KICK
+    step = env.step(action)
+    assert kicks < 5 and not step.last()
+  assert kicks >= 2
+  pos, vel = env.physics.positions(), env.physics.velocities()
+  to_2 = math.atan2(pos[3, 1] - pos[0, 1], pos[3, 0] - pos[0, 0])
+  assert abs(math.remainder(math.atan2(vel[0, 1], vel[0, 0]) - to_2, 2 * math.pi)) < math.radians(5)
+
+
 def test_one_forward_goes_to_the_ball_and_the_others_get_open():
   env = tasks.load(noise=False, seed=0)
   team = Team(3, 2, 20.0, policies.Hold(3, 2))

@@ -5,7 +5,8 @@ For a forward:
   else, the ball is not kickable                  -> GoToBall
   else it is a decision step: the decision policy picks Hold (0) or Pass(k), k counted
   from the nearest teammate.
-A pass that takes several kicks carries on without new decisions.  Each forward
+A pass that takes several kicks carries on without new decisions, to the k-th nearest
+teammate as ranked again each cycle (the framework's follow-through).  Each forward
 judges all of this from its own world model.  Every player sends one command row
 [command, power, direction, neck] a cycle, as the task takes it.
 """
@@ -18,7 +19,7 @@ import numpy as np
 
 from keepaway_mj import constants
 from keepaway_mj.decisions.state_variables import count as state_variables_count
-from keepaway_mj.decisions.state_variables import state_variables
+from keepaway_mj.decisions.state_variables import by_distance, state_variables
 from keepaway_mj.kernels import kernel
 from keepaway_mj.skills import DECIDE, FIND_BALL, GETOPEN, GOTOBALL, HOLD, PASS
 from keepaway_mj.skills import fastest, worldmodel
@@ -35,12 +36,14 @@ from keepaway_mj.skills.taker import nearest
 
 
 @kernel
-def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, passing_to, chase,
+def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, pass_rank, chase,
                     fullstate, c, out):
   """Figure 2 for one forward, keeper object `me`: fills `out`; returns its skill.
 
-  `passing_to` holds the target object of a pass under way, or −1; it is cleared
-  once the ball is out of the passer's reach.  A teammate's interception is judged from
+  `pass_rank` holds the k of a Pass(k) under way, or −1; it is cleared once the ball is
+  out of the passer's reach.  Each of its kicks goes to the k-th nearest teammate now, as
+  `KeepawayPlayer::keeperWithBall` follows a pass through by its action number: when two
+  teammates swap ranks mid-pass, the framework's kicks (and so ours) change target.  A teammate's interception is judged from
   its body direction as last seen (`facing`), or as if it faced the ball if never seen.
   `chase` is this forward's interception memory (`interception.intercept_ball`).
   `fullstate` (full vision): as the framework's keeper under fullstate, a kickable ball is
@@ -51,7 +54,7 @@ def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, passing_
   mx, my, mvx, mvy = pos[me, 0], pos[me, 1], vel[me, 0], vel[me, 1]
   speed = math.sqrt(mvx * mvx + mvy * mvy)
   if conf[0] < c.lost_confidence:
-    passing_to[i] = -1
+    pass_rank[i] = -1
     search_ball(heading, speed, c, out)
     align_neck(neck, c, out)
     return FIND_BALL
@@ -59,13 +62,14 @@ def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, passing_
   ball_angle = math.atan2(by - my, bx - mx)
   r2 = c.kickable_radius ** 2
   my_d = (mx - bx) ** 2 + (my - by) ** 2
-  if passing_to[i] > 0:
+  if pass_rank[i] > 0:
     if my_d <= r2:
+      to = by_distance(pos, me, 1, keepers + 1)[pass_rank[i] - 1]
       pressed = _opponent_within(pos, bx, by, keepers + 1, c.pass_pressed_range)
-      pass_ball(me, pos, vel, heading, passing_to[i], pressed, c, out)
+      pass_ball(me, pos, vel, heading, to, pressed, c, out)
       scan_neck(me, pos, conf, heading, neck, speed, c, out)
       return PASS
-    passing_to[i] = -1
+    pass_rank[i] = -1
   if fullstate:
     return _fullstate_forward(me, pos, vel, conf, heading, neck, keepers, chase, my_d <= r2,
                               ball_angle, speed, c, out)
@@ -170,7 +174,7 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepe
     rows[i, :] = 0.0
     if i < keepers:
       m.modes[i] = forward_command(me, pos, vel, w.heading[i], w.confidence[i], heading[i],
-                                   neck[i], keepers, m.passing_to, chase[i], m.fullstate[0] != 0, c,
+                                   neck[i], keepers, m.pass_rank, chase[i], m.fullstate[0] != 0, c,
                                    rows[i])
       if m.modes[i] == DECIDE:
         m.states[i], m.teammates[i] = state_variables(pos, me, keepers)
@@ -212,7 +216,7 @@ def possession_command(i, action, heading, neck, keepers, m, w, c):
     skill = HOLD
   else:
     to = m.teammates[i, action - 1]
-    m.passing_to[i] = to
+    m.pass_rank[i] = action
     pressed = _opponent_within(pos, bx, by, keepers + 1, c.pass_pressed_range)
     pass_ball(me, pos, vel, heading[i], to, pressed, c, out)
     skill = PASS
@@ -251,7 +255,7 @@ def _memory_dtype(keepers: int, takers: int) -> np.dtype:
   players = keepers + takers
   return np.dtype([
       ("modes", np.int64, (players,)), ("rows", np.float64, (players, 4)),
-      ("passing_to", np.int64, (keepers,)),
+      ("pass_rank", np.int64, (keepers,)),
       ("states", np.float64, (keepers, state_variables_count(keepers, takers))),
       ("teammates", np.int64, (keepers, keepers - 1)),
       ("chase", np.float64, (players, 3)),
@@ -295,9 +299,9 @@ class Team:
     # The team's arrays, as one record: the kernels take it in one argument.
     self.memory = np.zeros(1, _memory_dtype(keepers, takers))
     m = self.memory[0]
-    self.modes, self.rows, self.passing_to = m["modes"], m["rows"], m["passing_to"]
+    self.modes, self.rows, self.pass_rank = m["modes"], m["rows"], m["pass_rank"]
     self.states, self.teammates = m["states"], m["teammates"]
-    self.passing_to[:] = -1
+    self.pass_rank[:] = -1
     m["fullstate"][0] = int(self.fullstate)
     self.chase = m["chase"]
     self._forget_chases()
@@ -323,7 +327,7 @@ class Team:
 
   def reset(self) -> None:
     """Forgets any pass under way and every belief, for a new episode."""
-    self.passing_to[:] = -1
+    self.pass_rank[:] = -1
     self._forget_chases()
     self.world.reset()
 

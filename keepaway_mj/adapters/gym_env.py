@@ -15,7 +15,7 @@ from keepaway_mj.views import frames
 
 
 class KeepawayEnv(gymnasium.Env):
-  """Keepaway at the paper's decision level: `gymnasium.make("keepaway_mj/Keepaway-v1")`.
+  """Keepaway at the paper's decision level: `gymnasium.make("keepaway_mj/Keepaway-v2")`.
 
   ## Description
 
@@ -23,7 +23,7 @@ class KeepawayEnv(gymnasium.Env):
   (Stone, Sutton & Singh 2001). Each `step` is one decision of the keeper with the ball (the
   paper's decision step): hold it or pass it. The framework's skills play everyone else, and
   that keeper's moves, until the next decision step of any keeper or the episode's end.
-  `import keepaway_mj` registers the id; `gymnasium.make("keepaway_mj:keepaway_mj/Keepaway-v1")`
+  `import keepaway_mj` registers the id; `gymnasium.make("keepaway_mj:keepaway_mj/Keepaway-v2")`
   works without the import.
 
   ## Action space
@@ -88,6 +88,9 @@ class KeepawayEnv(gymnasium.Env):
 
   ## Version history
 
+  - v2 (keepaway-mj 0.4.0): a pass under way follows the teammate ranked k-th each cycle, as
+    the framework's keepers follow a pass through (`Pass(k)` is a rank, not a player): the
+    same spaces, shorter episodes for passing policies (see CHANGELOG.md, 0.4.0).
   - v1 (keepaway-mj 0.3.0): the server's movement noise (a polar draw, half the old variance),
     its collision split (EPS and widening), its see's quantised velocity report, the framework's
     averaging of a seen ball velocity and the framework's skills where a replay of the real

@@ -106,6 +106,8 @@ range, raises `ValueError` naming it.
   differed (PassBall's pass speed and full-power kicks, the second taker's turn, dashes toward a
   point, the takers' HoldBall, the interception's tolerance, and, with full vision, who is
   fastest to the ball): the same spaces, longer episodes (see CHANGELOG.md, 0.3.0).
+- 0.4.0: unchanged (its one change, the keepers' pass follow-through, is the policy space's,
+  a layer above the task).
 """
 
 from keepaway_mj.tasks.keepaway import DEFAULTS, TASKS, Environment, Keepaway, load, no_op

@@ -5,7 +5,7 @@ episode, or select=spell: the first cycle of each taker spell), our task (noise 
 play on for up to H cycles, R times each.  Compared: the share of starts whose episode ends
 within H cycles (server: once; ours: mean over R), and the mean remaining cycles capped at H.
 """
-import sys, time, collections
+import sys, time, collections, os
 import numpy as np
 from keepaway_mj.experiments import server_replay as sr
 from keepaway_mj.records import kwy
@@ -13,12 +13,12 @@ from keepaway_mj.tasks import keepaway as kt
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policy_space import Team
 
-D = '/tmp/srv/full-hand'
+D = os.environ.get('D', '/tmp/srv/full-hand')
 n, H, R = int(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3])
 every = int(sys.argv[4]) if len(sys.argv) > 4 else 10
 select = sys.argv[5] if len(sys.argv) > 5 else 'every'
 force = [int(x) for x in sys.argv[6].split(',')] if len(sys.argv) > 6 and sys.argv[6] else []
-sys.path.insert(0, '/work/wt-gap/scripts'); import step_server_log as ssl
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', 'scripts')); import step_server_log as ssl
 import os
 SRC = os.environ.get('SRC')
 if SRC:
@@ -93,6 +93,7 @@ for i in range(len(cycle)):
   if ok and ((select == 'every' and (int(cycle[i]) - spans[ep][0]) % every == 0) or
              (select == 'spell' and t and not prev_t) or
              (select == 'pass' and not k and not t and np.hypot(*data['ball'][i, 2:]) > 1.2 and prev_k) or
+             (select == 'fresh' and i > 0 and episode[i - 1] == episode[i] and holder(i) >= 0 and holder(i - 1) != holder(i) and not t and tlo <= tdist(i) < thi) or
              (select == 'hold' and k and not t and counter == 0 and tlo <= tdist(i) < thi and np.hypot(*data['ball'][i, 2:]) < 0.5)):
     starts.append((i, counter, left, reasons[ep], taker_kickable_within(i, H), fast_within(i, H), reception_within(i, H), holder(i), first_outcome(i, H)))
   # the referee's counter after judging state i

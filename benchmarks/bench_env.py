@@ -12,10 +12,10 @@ loaded machine it counts only the cycles' own work.
 import argparse
 import time
 
-import mujoco
 import numpy as np
 
-import keepaway_mj  # noqa: F401  (headless MUJOCO_GL)
+import keepaway_mj  # noqa: F401  (headless MUJOCO_GL: before mujoco, which reads it on import)
+import mujoco
 from keepaway_mj import params, tasks
 from keepaway_mj.configs import flag_type
 from keepaway_mj.tasks.vision import VISIONS

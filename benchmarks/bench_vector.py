@@ -30,12 +30,12 @@ import sys
 import time
 
 import gymnasium
-import mujoco
 import numba
 import numpy as np
 from numba.core.registry import CPUDispatcher
 
-import keepaway_mj
+import keepaway_mj  # headless MUJOCO_GL: before mujoco, which reads it on import
+import mujoco
 from keepaway_mj import atomic, kernels
 from keepaway_mj.configs import flag_type
 

@@ -43,8 +43,9 @@ def forward_command(me, pos, vel, facing, conf, heading, neck, keepers, pass_ran
   `pass_rank` holds the k of a Pass(k) under way, or −1; it is cleared once the ball is
   out of the passer's reach.  Each of its kicks goes to the k-th nearest teammate now, as
   `KeepawayPlayer::keeperWithBall` follows a pass through by its action number: when two
-  teammates swap ranks mid-pass, the framework's kicks (and so ours) change target.  A teammate's interception is judged from
-  its body direction as last seen (`facing`), or as if it faced the ball if never seen.
+  teammates swap ranks mid-pass, the framework's kicks (and so ours) change target.  A
+  teammate's interception is judged from its body direction as last seen (`facing`), or as
+  if it faced the ball if never seen.
   `chase` is this forward's interception memory (`interception.intercept_ball`).
   `fullstate` (full vision): as the framework's keeper under fullstate, a kickable ball is
   a decision step whoever else has it too, and who gets to the ball first and where a

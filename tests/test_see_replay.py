@@ -2,10 +2,11 @@
 
 `tests/data/server_quantised_hand2005_sees.npz` is an extract of a game of rcssserver 19 with
 the keepaway framework's players under its 360° quantised vision (the reference settings,
-hand-coded 2005 keepers; `server/run.py --game-log --player-log`, 2026-12-23): 10 episodes,
-1,254 cycles, each cycle's true state from the game log and each player's see as the server
-sent it (its message log), with the framework's own ball velocity after each see (its log
-level 458).  The bounds are a little outside what this extract gives (in the comments).
+hand-coded 2005 keepers; `server/run.py --game-log --player-log`, 2026-12-24): 10 episodes,
+each cycle's true state from the game log and each player's see as the server sent it (its
+message log), whether it reached the player after its think (so the framework used it a
+cycle later), and the framework's own ball velocity after each see (its log level 458).
+The bounds are a little outside what this extract gives (in the comments).
 """
 
 import pathlib
@@ -36,18 +37,20 @@ def _median(result, stream, side, quantity):
 
 
 def test_the_server_sees_put_the_ball_and_players_where_they_were(replayed):
-  # Extract: keepers' ball 0.176 m median, 0.625 m 90%; takers' 0.169, 0.441; the keepers'
-  # teammates 0.374 m and opponents 0.250 m (players move unseen between sees).
+  # Extract: keepers' ball 0.209 m median, 1.127 m 90% (half their sees come a cycle late,
+  # so a pass is believed still for up to two cycles); takers' 0.165, 0.496; the keepers'
+  # teammates 0.400 m and opponents 0.446 m (players move unseen between sees, opponents by
+  # the framework's heuristic).
   median, p90 = _median(replayed, "server", "keeper", "ball")
-  assert 0.12 < median < 0.25 and p90 < 0.8, (median, p90)
+  assert 0.12 < median < 0.25 and p90 < 1.3, (median, p90)
   assert _median(replayed, "server", "taker", "ball")[0] < 0.25
   assert _median(replayed, "server", "keeper", "teammates")[0] < 0.5
-  assert _median(replayed, "server", "keeper", "opponents")[0] < 0.35
+  assert _median(replayed, "server", "keeper", "opponents")[0] < 0.5
 
 
 def test_our_reading_of_the_velocity_is_the_frameworks(replayed):
   # After a see the framework believes the ball's velocity within 0.039 m/cycle (median) and
-  # ours, from the same sees, within 0.038: the same reading of the distance and direction
+  # ours, from the same sees, within 0.038 (extract): the same reading of the distance and direction
   # changes, averaged alike with the prediction (0.042 without the averaging).
   ours = _median(replayed, "server", "keeper", "ball_vel_see")[0]
   framework = _median(replayed, "framework", "keeper", "ball_vel_see")[0]
@@ -57,7 +60,7 @@ def test_our_reading_of_the_velocity_is_the_frameworks(replayed):
 def test_our_vision_reports_velocities_as_the_server_does(replayed):
   # Our quantised vision's sees of the same true states, read by our world model, err on the
   # ball's velocity as the server's own sees do: 0.038 against 0.038 m/cycle (median) after
-  # a see, 0.109 against 0.109 (90%).  Before 0.3.0 our vision scaled the true velocity by
+  # a see, 0.102 against 0.103 (90%; extract).  Before 0.3.0 our vision scaled the true velocity by
   # d_q/d: 0.008 against 0.042 (median, without the averaging).
   for quantity in ("ball_vel_see", "ball_vel"):
     ours = _median(replayed, "ours", "keeper", quantity)
@@ -72,13 +75,25 @@ def test_a_wrong_parse_shows(data):
   assert _median(wrong, "server", "keeper", "ball")[0] > 1.0
 
 
-@pytest.mark.parametrize("skill,floor", [("keeper HoldBall", 0.93), ("keeper GetOpen", 0.9),
-                                         ("keeper GoToBall", 0.78), ("taker GoToBall", 0.93)])
+@pytest.mark.parametrize("skill,floor", [("keeper HoldBall", 0.95), ("keeper GetOpen", 0.91),
+                                         ("keeper GoToBall", 0.89), ("keeper PassBall", 0.95),
+                                         ("taker GoToBall", 0.95)])
 def test_our_commands_on_the_server_sees(replayed, skill, floor):
-  # Extract: 97.0%, 93.4%, 85.8%, 96.4% (under fullstate the replay gives 99.7–100%: here
-  # each side's beliefs are its own).
+  # Extract: 97.9%, 94.3%, 93.2%, 98.2%, 97.5% (under fullstate the replay gives 99.7–100%:
+  # here each side's beliefs are its own).
   cycles, share = replayed["server"]["agreement"][skill]
   assert cycles >= 100 and share >= floor, (skill, cycles, share)
+
+
+def test_the_late_sees_are_why_the_keepers_agree(data, replayed):
+  # The sees that reached a keeper after its think, used a cycle later as the framework
+  # does: keeper GoToBall agrees 93.2% and PassBall 98.2% (extract); with every see taken
+  # in its own cycle, 88.6% and 92.2%.
+  on_time = see_replay.replay(dict(data, see_late=np.zeros_like(data["see_late"])))
+  assert data["see_late"][:, :3].mean() > 0.1 and not data["see_late"][:, 3:].any()
+  for skill in ("keeper GoToBall", "keeper PassBall"):
+    late, now = replayed["server"]["agreement"][skill][1], on_time["server"]["agreement"][skill][1]
+    assert late > now + 0.03, (skill, late, now)
 
 
 def test_a_bad_extract_is_a_clear_error(tmp_path):

@@ -76,13 +76,16 @@ def test_with_full_vision_a_forwards_variables_are_the_coachs():
     np.testing.assert_allclose(mine, truth, atol=1e-12)
 
 
-@pytest.mark.parametrize("task", ["keepaway_3v2_quantised", "keepaway_3v2_limited"])
-def test_with_imperfect_vision_they_are_only_estimates(task):
+@pytest.mark.parametrize("task,bound", [("keepaway_3v2_quantised", 1.0),
+                                        ("keepaway_3v2_limited", 2.0)])
+def test_with_imperfect_vision_they_are_only_estimates(task, bound):
   env = tasks.load(task, seed=2)
   check = CoachCheck()
   Runner(env, Team(3, 2, 20.0, Recording()), [check]).run(5)
-  # Distances (the first nine variables) are quantised and extrapolated, but close
-  # (quantised, seed 2: median 0.61 m, max 1.28 m).
+  # Distances (the first nine variables) are quantised and extrapolated, but close (seed 2,
+  # the largest of the nine per decision: quantised median 0.63 m; in the 90° cone 1.61 m,
+  # the takers long unseen and moved by the framework's dead reckoning, 0.25–0.5 m a cycle
+  # along x; 0.81 m before 0.5.0 let them coast to a stop).
   errors = np.array([np.abs(m[:9] - t[:9]).max() for m, t in check.pairs])
   assert errors.max() > 0.05
-  assert np.median(errors) < 1.5
+  assert np.median(errors) < bound

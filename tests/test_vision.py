@@ -83,26 +83,47 @@ def test_quantised_vision_sees_all_round_but_quantised():
 
 
 def test_quantised_vision_sees_only_on_its_schedule():
+  """Keeper 1 sees on its schedule; a see that the server sends after the think of its cycle
+  (`late_schedule`) reports the state of the cycle before, one cycle old."""
   env = tasks.load("keepaway_3v2_quantised", noise=False, seed=9)
   env.reset()
-  schedule = env.task._vision._schedule
+  schedule, late = env.task._vision._schedule, env.task._vision._late
   positions = np.array([[5.0, 0.0], [0.0, 0.0], [-9, 9], [9, -9], [-9, -9], [9, 9.5]])
   velocities = np.zeros((6, 2))
   velocities[0] = [0.0, 0.5]                         # the ball moves: stale copies differ
   place(env, positions, velocities, [np.pi, 0, 0, 0, 0])
-  last = None
+  last, seen_at, ball_before = None, None, env.physics.positions()[0].copy()
+  kinds = set()
   for cycle in range(1, 31):
     obs = env.step(idle(env)).observation
+    ball = env.physics.positions()[0].copy()
     sees = schedule[cycle % 3]
     np.testing.assert_array_equal(obs["visible"][:, 0], sees)
     if sees[0]:
-      ball = env.physics.positions()[0]
-      assert np.hypot(*(obs["position"][0, 0] - ball)) < 0.06 * np.hypot(*ball) + 0.05
-      assert obs["age"][0, 0] == 0
+      stale = late[cycle % 3, 0]
+      kinds.add("late" if stale else "fresh")
+      then = ball_before if stale else ball
+      assert np.hypot(*(obs["position"][0, 0] - then)) < 0.06 * np.hypot(*then) + 0.05
+      assert obs["age"][0, 0] == (1 if stale else 0)
+      seen_at = cycle - stale
     else:
       np.testing.assert_array_equal(obs["position"][0, 0], last)
-      assert obs["age"][0, 0] == 1
-    last = obs["position"][0, 0].copy()
+      assert obs["age"][0, 0] == cycle - seen_at
+    last, ball_before = obs["position"][0, 0].copy(), ball
+  assert kinds == {"fresh", "late"}
+
+
+def test_the_keepers_get_half_their_sees_late_and_the_takers_none():
+  """The server's synch-mode timing as the framework's players met it in our harness (their
+  message logs, 3 runs): each keeper's sees come fresh, not at all and late in turn, each
+  taker's fresh, fresh and not at all; every player still sees twice in three cycles."""
+  for seed in range(5):
+    env = tasks.load("keepaway_3v2_quantised", seed=seed)
+    env.reset()
+    schedule, late = env.task._vision._schedule, env.task._vision._late
+    assert (schedule.sum(0) == 2).all()
+    np.testing.assert_array_equal(late.sum(0), [1, 1, 1, 0, 0])
+    assert not (late & ~schedule).any()
 
 
 def test_quantisation_error_grows_with_distance():

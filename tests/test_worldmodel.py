@@ -1,7 +1,9 @@
-"""The world model between sees: beliefs predicted by the server's own rules (noise off).
+"""The world model between sees: beliefs predicted by the server's own rules (noise off),
+and the framework's where it guesses (a collision, "opp has it").
 
 The agent starts from exact beliefs, the real task runs one cycle, and the agent gets
-no see of the ball: its prediction must then equal the server's state.
+no see of the ball: its prediction must then equal the server's state, or the
+framework's belief where the framework does not know the state.
 """
 
 import numpy as np
@@ -13,14 +15,15 @@ from keepaway_mj.skills import worldmodel
 
 C = constants.make(40.0)[0]
 FAR = [[-19.0, 19.0], [-14.0, 19.0], [14.0, 19.0], [19.0, 19.0]]
+KICKED = worldmodel.WorldModel(5).kicked.shape     # (players, what own_kick stores)
 
 
-def field(ball, ball_v):
+def field(ball, ball_v, me_v=(0.0, 0.0)):
   env = tasks.load(noise=False, seed=0, region=40.0)
   env.reset()
   positions = np.vstack([ball, [0.0, 0.0], FAR])
   velocities = np.zeros_like(positions)
-  velocities[0] = ball_v
+  velocities[0], velocities[1] = ball_v, me_v
   place(env, positions, velocities, np.zeros(5), np.zeros(5))
   return env
 
@@ -49,26 +52,48 @@ def update_without_ball(env, pos, vel, conf, kicked):
 @pytest.mark.parametrize("ball,ball_v", [((1.2, 0.0), (-1.5, 0.0)),      # a pass into the body
                                          ((0.9, 0.9), (-0.8, -1.0)),
                                          ((-2.0, 0.3), (1.9, -0.1))])
-def test_a_ball_that_hits_the_agent_between_sees_is_believed_bounced(ball, ball_v):
+def test_a_ball_that_hits_a_still_agent_between_sees_is_believed_bounced(ball, ball_v):
+  """`updateAgentAndBallAfterSense`: the agent, standing, predicts the ball inside it (within
+  0.385 m), so it hit; `updateBallForCollision` puts it 0.2 m away along the line from the
+  agent, its velocity (after the decay) times −0.1.  The server puts it touching (0.385 m)."""
   env = field(ball, ball_v)
   pos, vel, conf = exact_beliefs(env)
   env.step(idle(env))
   truth_pos, truth_vel = env.physics.positions(), env.physics.velocities()
-  # The server split the ball off the player and bounced it (velocity × −0.1).
   assert np.hypot(*(truth_pos[0] - truth_pos[1])) == pytest.approx(C["touch"], abs=1e-9)
   assert np.hypot(*truth_vel[0]) < 0.1 * np.hypot(*ball_v)
-  update_without_ball(env, pos, vel, conf, np.zeros((env.task.players, 2)))
-  np.testing.assert_allclose(pos[0, 0], truth_pos[0], atol=1e-9)
-  np.testing.assert_allclose(vel[0, 0], truth_vel[0], atol=1e-9)
+  update_without_ball(env, pos, vel, conf, np.zeros(KICKED))
+  free = np.add(ball, ball_v)
+  np.testing.assert_allclose(pos[0, 0], 0.2 * free / np.hypot(*free), atol=1e-9)
+  np.testing.assert_allclose(vel[0, 0], -0.1 * C["ball_decay"] * np.asarray(ball_v), atol=1e-9)
+  assert np.hypot(*(pos[0, 0] - truth_pos[0])) < 0.2
   # A far agent does not feel the bounce: its ball flies on.
-  np.testing.assert_allclose(pos[2, 0], np.add(ball, ball_v), atol=1e-9)
+  np.testing.assert_allclose(pos[2, 0], free, atol=1e-9)
+
+
+def test_an_agent_that_runs_into_the_ball_feels_it_in_its_own_velocity():
+  """Keeper 1 runs at 0.5 m/cycle into a ball coming at it; the server bounces both.  The
+  ball's free path ends 0.41 m from where keeper 1 was, not inside it, but sense_body
+  reports its velocity turned back and cut below a quarter, so the framework's test
+  (`updateAgentAndBallAfterSense`) finds the collision; a keeper whose own velocity says
+  nothing (keeper 2, standing) believes the ball rolled on."""
+  env = field((1.6, 0.1), (-1.2, 0.0), me_v=(0.5, 0.0))
+  pos, vel, conf = exact_beliefs(env)
+  env.step(idle(env))
+  truth_vel = env.physics.velocities()
+  assert truth_vel[1, 0] < 0.0 < 0.5 and np.hypot(*truth_vel[1]) < 0.125
+  update_without_ball(env, pos, vel, conf, np.zeros(KICKED))
+  free = np.array([0.4, 0.1])
+  np.testing.assert_allclose(pos[0, 0], 0.2 * free / np.hypot(*free), atol=1e-9)
+  np.testing.assert_allclose(vel[0, 0], (0.12 * C["ball_decay"], 0.0), atol=1e-9)
+  np.testing.assert_allclose(pos[1, 0], free, atol=1e-9)
 
 
 @pytest.mark.parametrize("power,direction", [(1.0, 0.0), (0.6, 0.5), (-0.8, 0.25)])
 def test_the_agents_own_kick_is_predicted_between_sees(power, direction):
   env = field((0.6, 0.2), (0.1, -0.05))
   pos, vel, conf = exact_beliefs(env)
-  kicked = np.zeros((env.task.players, 2))
+  kicked = np.zeros(KICKED)
   row = np.array([KICK, power, direction, 0.0])
   worldmodel.own_kick(1, pos[0], 0.0, row, C, kicked[0])
   env.step(command(env, 0, KICK, power, direction))
@@ -86,7 +111,7 @@ def see_all(env, pos, vel, conf):
   obs_vel = np.repeat(truth_vel[None], players, 0)
   facing = np.zeros((players, players + 1))
   worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), np.zeros(visible.shape),
-                    np.zeros((players, 2)), env.task.keepers, True, C, pos, vel, facing, conf)
+                    np.zeros(KICKED), env.task.keepers, True, C, pos, vel, facing, conf)
 
 
 def test_a_seen_ball_an_opponent_can_kick_is_believed_at_rest():
@@ -114,7 +139,7 @@ def test_a_dead_reckoned_ball_that_reaches_an_opponent_is_believed_stopped():
   env = field((2.5, 0.0), (-1.5, 0.0))
   pos, vel, conf = exact_beliefs(env)
   env.step(idle(env))
-  update_without_ball(env, pos, vel, conf, np.zeros((env.task.players, 2)))
+  update_without_ball(env, pos, vel, conf, np.zeros(KICKED))
   for taker in (3, 4):
     np.testing.assert_allclose(pos[taker, 0], (1.0, 0.0), atol=1e-9)
     np.testing.assert_array_equal(vel[taker, 0], (0.0, 0.0))
@@ -131,7 +156,7 @@ def see_ball(env, pos, vel, conf, seen_vel, fullstate):
   obs_vel[:, 0] = seen_vel
   facing = np.zeros((players, players + 1))
   worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), np.zeros(visible.shape),
-                    np.zeros((players, 2)), env.task.keepers, fullstate, C, pos, vel, facing,
+                    np.zeros(KICKED), env.task.keepers, fullstate, C, pos, vel, facing,
                     conf)
   return vel[1, 0]          # keeper 2's belief: no one near the ball
 

@@ -15,7 +15,7 @@ from keepaway_mj.views import frames
 
 
 class KeepawayEnv(gymnasium.Env):
-  """Keepaway at the paper's decision level: `gymnasium.make("keepaway_mj/Keepaway-v2")`.
+  """Keepaway at the paper's decision level: `gymnasium.make("keepaway_mj/Keepaway-v3")`.
 
   ## Description
 
@@ -23,7 +23,7 @@ class KeepawayEnv(gymnasium.Env):
   (Stone, Sutton & Singh 2001). Each `step` is one decision of the keeper with the ball (the
   paper's decision step): hold it or pass it. The framework's skills play everyone else, and
   that keeper's moves, until the next decision step of any keeper or the episode's end.
-  `import keepaway_mj` registers the id; `gymnasium.make("keepaway_mj:keepaway_mj/Keepaway-v2")`
+  `import keepaway_mj` registers the id; `gymnasium.make("keepaway_mj:keepaway_mj/Keepaway-v3")`
   works without the import.
 
   ## Action space
@@ -88,6 +88,11 @@ class KeepawayEnv(gymnasium.Env):
 
   ## Version history
 
+  - v3 (keepaway-mj 0.5.0): the server's see timing (half the keepers' sees reach them a
+    cycle late, as the framework's keepers get them) and the framework's world model in its
+    order, with its dead reckoning of opponents and its felt collision: the same spaces; with
+    quantised or limited vision the play differs (see CHANGELOG.md, 0.5.0), with full vision
+    it is unchanged.
   - v2 (keepaway-mj 0.4.0): a pass under way follows the teammate ranked k-th each cycle, as
     the framework's keepers follow a pass through (`Pass(k)` is a rank, not a player): the
     same spaces, shorter episodes for passing policies (see CHANGELOG.md, 0.4.0).

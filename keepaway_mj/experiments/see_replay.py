@@ -37,7 +37,7 @@ NAMES = tuple(f"keeper{k + 1}" for k in range(KEEPERS)) + tuple(
 # A see's columns per object: distance (m), direction, distance change (m/cycle), direction
 # change (°/cycle), body and head direction (°, all relative to the seer's head); NaN: absent.
 COLUMNS = ("dist", "dir", "dist_chg", "dir_chg", "body", "head")
-FIELDS = server_replay.FIELDS + ("see", "framework_ball_vel")
+FIELDS = server_replay.FIELDS + ("see", "see_late", "framework_ball_vel")
 # The world models compared: ours on the server's sees, ours on our own sees, and the
 # framework's own ball velocity after each see (its log level 458).
 STREAMS = ("server", "ours", "framework")
@@ -47,6 +47,7 @@ _SEE = re.compile(r"\(see (\d+) ")
 _OBJ = re.compile(r"\(\((b|p \"(keepers|takers)\" (\d+)(?: goalie)?)\) ([^()]*)\)")
 _INIT = re.compile(r"\(init ([lr]) (\d+) ")
 _BELIEF = re.compile(r"^ (\d+): final ball vel: \(([-\d.e]+),([-\d.e]+)\)")
+_THINK = re.compile(r"^ (\d+): \(think\)")
 _FAR = re.compile(r"\(\(p(?: \"(?:keepers|takers)\")?\) ")
 
 
@@ -56,12 +57,16 @@ def read_sees(path, cycles) -> tuple:
   order), and how many of their players came without a team or a number (left out: the
   framework guesses who they are)."""
   wanted, sees, far, player = set(int(c) for c in cycles), {}, 0, None
-  beliefs = {}
+  beliefs, thought, late = {}, set(), {}
   with open(path, errors="replace") as f:
     for line in f:
       init = _INIT.search(line) if player is None else None
       if init:
         player = int(init.group(2)) - 1 + (0 if init.group(1) == "l" else KEEPERS)
+      th = _THINK.match(line)
+      if th:
+        thought.add(int(th.group(1)) + 1)   # logged at the time before the cycle it decides
+        continue
       b = _BELIEF.match(line)
       if b:
         beliefs[int(b.group(1))] = (float(b.group(2)), float(b.group(3)))
@@ -77,17 +82,22 @@ def read_sees(path, cycles) -> tuple:
         row[j, :len(values)] = values
       far += len(_FAR.findall(line, m.end()))
       sees[int(m.group(1))] = row
+      late[int(m.group(1))] = int(m.group(1)) in thought
   if player is None:
     raise ValueError(f"{path}: no init message (not a player's message log?)")
-  return sees, player, far, beliefs
+  return sees, player, far, beliefs, late
 
 
 def read(rcg_path, kwy_path, msg_dir, episodes: int) -> dict:
   """`server_replay.read_game_log`'s arrays and `see` (cycles, 5, 6, 6): player k's see of
-  each cycle (NaN where it got none).  A see stamped t describes the state of show t."""
+  each cycle (NaN where it got none), and `see_late` (cycles, 5): whether it reached the
+  player after its think of that cycle (the `(think)` line, logged with the cycle before,
+  came first), so the framework used it a cycle later.  A see stamped t describes the
+  state of show t."""
   data = server_replay.read_game_log(rcg_path, kwy_path, episodes)
   see = np.full((len(data["cycle"]), PLAYERS, OBJECTS, len(COLUMNS)), np.nan, np.float32)
   framework = np.full((len(data["cycle"]), PLAYERS, 2), np.nan, np.float32)
+  see_late = np.zeros((len(data["cycle"]), PLAYERS), bool)
   index = {int(c): i for i, c in enumerate(data["cycle"])}
   data["far_players"] = 0
   found = set()
@@ -95,25 +105,27 @@ def read(rcg_path, kwy_path, msg_dir, episodes: int) -> dict:
     path = os.path.join(msg_dir, name + ".msg")
     if not os.path.exists(path):
       raise ValueError(f"{path}: no such message log (server/run.py --player-log)")
-    sees, k, far, beliefs = read_sees(path, data["cycle"])
+    sees, k, far, beliefs, late = read_sees(path, data["cycle"])
     found.add(k)
     data["far_players"] += far
     for c, row in sees.items():
       see[index[c], k] = row
+      see_late[index[c], k] = late[c]
     for c, v in beliefs.items():
       if c in index:
         framework[index[c], k] = v
   if found != set(range(PLAYERS)):
     raise ValueError(f"{msg_dir}: the logs are of players {sorted(found)}, not 0..4")
   data["see"], data["framework_ball_vel"] = see, framework
+  data["see_late"] = see_late
   return data
 
 
 def save(path, data: dict) -> None:
   """`read`'s arrays as an `.npz` (atomically, no pickle), in 32 bits: the game log's
   states have 4 decimals, the sees 3 or fewer."""
-  small = {k: data[k].astype(np.float32 if data[k].dtype.kind == "f" else np.int32)
-           for k in FIELDS}
+  small = {k: data[k].astype(np.float32 if data[k].dtype.kind == "f" else
+                            bool if data[k].dtype.kind == "b" else np.int32) for k in FIELDS}
   with atomic.replacing(path, "wb") as f:
     np.savez_compressed(f, **small)
 
@@ -124,9 +136,12 @@ def load(path) -> dict:
   with np.load(path, allow_pickle=False) as z:
     if "see" not in z or "framework_ball_vel" not in z:
       raise ValueError(f"{path} holds no sees (made by server_replay, not see_replay?)")
+    if "see_late" not in z:
+      raise ValueError(f"{path} says not which sees came after the think (made before 0.5.0?)")
     data["see"], data["framework_ball_vel"] = z["see"], z["framework_ball_vel"]
+    data["see_late"] = z["see_late"].astype(bool)
   n = len(data["cycle"])
-  for k, shape in (("see", (n, PLAYERS, OBJECTS, len(COLUMNS))),
+  for k, shape in (("see", (n, PLAYERS, OBJECTS, len(COLUMNS))), ("see_late", (n, PLAYERS)),
                    ("framework_ball_vel", (n, PLAYERS, 2))):
     if data[k].shape != shape:
       raise ValueError(f"{path}: {k} has shape {data[k].shape}, not {shape}")
@@ -230,6 +245,7 @@ def replay(data: dict, policy: str = "hand-2005", wrong_parse: bool = False) -> 
       for team in teams.values():
         team.reset()
       streams = {s: _Stream() for s in teams}
+      prev = prev_ours = None
     ball, players = data["ball"][i].astype(float), data["players"][i].astype(float)
     pos = np.vstack([ball[:2], players[:, :2]])
     vel = np.vstack([ball[2:], players[:, 2:4]])
@@ -240,21 +256,39 @@ def replay(data: dict, policy: str = "hand-2005", wrong_parse: bool = False) -> 
     obs = {}
     st = streams["server"]
     visible = np.zeros((PLAYERS, OBJECTS), bool)
-    for k in np.flatnonzero(sees):
+    late_now = data["see_late"][i]
+    for k in np.flatnonzero(sees & ~late_now):
       row = see[k].copy()
       row[:, 1] *= sign
       seen = server_see(row, pos, vel, heading[k] + neck[k], k + 1, st.position[k],
                         st.velocity[k], st.facing[k], teams["server"].world.velocity[k], decay)
       visible[k], st.last_seen[k, seen] = seen, i
+    if prev is not None:
+      ppos, pvel, phead, pneck, psee, plate = prev
+      for k in np.flatnonzero(plate):
+        row = psee[k].copy()
+        row[:, 1] *= sign
+        seen = server_see(row, ppos, pvel, phead[k] + pneck[k], k + 1, st.position[k],
+                          st.velocity[k], st.facing[k], teams["server"].world.velocity[k], decay)
+        visible[k] |= seen
+        st.last_seen[k, seen] = i - 1
+    prev = (pos, vel, heading, neck, see, sees & late_now)
     obs["server"] = st.observation(i, visible, pos, vel, heading, neck)
     st, visible = streams["ours"], np.zeros((PLAYERS, OBJECTS), bool)
-    vision._see_kernel(i, sees, pos, vel, heading, neck, st.position, st.velocity, st.facing,
-                       st.last_seen, visible, settings)
+    vision._see_kernel(i, sees & ~late_now, pos, vel, heading, neck, st.position, st.velocity,
+                       st.facing, st.last_seen, visible, settings)
+    if prev_ours is not None:                  # our vision's late sees, as the server's came
+      vision._see_kernel(i - 1, prev_ours[5], *prev_ours[:4], st.position, st.velocity,
+                         st.facing, st.last_seen, visible, settings)
+    prev_ours = (pos, vel, heading, neck, None, sees & late_now)
     obs["ours"] = st.observation(i, visible, pos, vel, heading, neck)
     last = i + 1 == len(cycle) or episode[i + 1] != episode[i] or cycle[i + 1] != cycle[i] + 1
     sent = None if last else server_replay._sent(data["counts"][i], data["counts"][i + 1])
     for s, team in teams.items():
-      team.world.kicked[:] = kicked       # the framework's kick of last cycle, not ours
+      # The framework's kick of last cycle, not ours (a late see does not work it out
+      # again); our own last command's dash and kind are kept for the felt collision.
+      team.world.kicked[:, :5] = 0.0
+      team.world.kicked[:, :2] = kicked
       for f in team.plan(obs[s]):
         team.carry_out(f, team.policy.decide(team.states[f].copy(), f, 0))
       act = team.send()

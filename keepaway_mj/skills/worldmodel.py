@@ -1,16 +1,17 @@
 """Each agent's beliefs, built only from its own observations and its own commands.
 
-After the framework's world model: an object seen this cycle is believed where it
-was seen (a seen ball's velocity averaged with the prediction when they agree); one not seen is dead-reckoned from the belief of the cycle before (its
-stored velocity moves it, then decays), and the ball also gets the agent's own kick
-of last cycle, which the agent knows, and bounces off the agent by the server's
-collision rule if it ends overlapping it.  A ball an opponent can kick is believed
-at rest (the framework's "opp has it": its next kick is unknown, so its free path
-says nothing).  The agent's own state comes from sense_body every cycle.  Confidence
-is 1 − age/confidence_cycles (age in cycles since last seen).  With full vision everything is seen
-every cycle, so the beliefs are the exact state, but for that ball's velocity.
+After the framework's world model, in its order (`WorldModel::updateAll`): a see that
+reached the agent after last cycle's think (the state of last cycle) first; then this
+cycle's sense_body, which dead-reckons the ball (the agent's own kick of last cycle, or its
+free path) and the other players one cycle, and tells the agent's own exact state; then a
+see of this cycle.  A seen object is believed where it was seen (a seen ball's velocity
+averaged with the belief when they agree).  A ball an opponent can kick is believed at rest
+(the framework's "opp has it": its next kick is unknown, so its free path says nothing).
+The agent feels a collision with the ball in its own velocity, as sense_body reports it
+(`_felt_collision`).  Confidence is 1 − age/confidence_cycles (age in cycles since last
+seen).  With full vision everything is seen every cycle, so the beliefs are the exact
+state, but for that ball's velocity.
 """
-
 import functools
 import math
 
@@ -18,7 +19,7 @@ import numpy as np
 
 from keepaway_mj import server
 from keepaway_mj.kernels import kernel
-from keepaway_mj.server import KICK
+from keepaway_mj.server import DASH, KICK, TURN
 from keepaway_mj.skills.kicking import kick_gain
 from keepaway_mj.skills.motion import drift
 
@@ -31,7 +32,7 @@ def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, fullsta
   Args:
     visible, obs_pos, obs_vel, obs_heading, age: the observation's arrays (other players'
       body directions are kept as last seen, with no prediction).
-    kicked: (agents, 2) each agent's own kick acceleration of last cycle (m/cycle²).
+    kicked: (agents, 8) each agent's own command of last cycle, as `own_kick` stores it.
     keepers: how many agents are keepers (they come first); the rest are takers.
     fullstate: the observations are the exact state every cycle (vision "full"), taken as
       they come, as the framework takes a fullstate message.
@@ -39,29 +40,154 @@ def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, fullsta
   """
   agents, objects = age.shape
   for i in range(agents):
+    me = i + 1
+    keeper = i < keepers
+    first, last = (keepers + 1, objects) if keeper else (1, keepers + 1)
+    for j in range(objects):
+      conf[i, j] = max(0.0, 1.0 - age[i, j] / c.confidence_cycles)
+    if visible[i, 0] and fullstate:
+      _take_all(visible, obs_pos, obs_vel, obs_heading, age, i, pos, vel, facing)
+      _opponent_has_it(True, me, first, last, conf[i], c, pos[i], vel[i])
+      continue
+    # The framework's order (WorldModel::updateAll): a see that came after last cycle's
+    # think (state of last cycle) first, then this cycle's sense_body (the ball, then the
+    # players, each dead-reckoned one cycle), then a see of this cycle.
+    late_ball = visible[i, 0] and age[i, 0] >= 1.0
+    own_x, own_y = pos[i, me, 0], pos[i, me, 1]      # last cycle's, exact
+    own_vx, own_vy = vel[i, me, 0], vel[i, me, 1]
     for j in range(1, objects):
-      if visible[i, j]:
+      if j != me and visible[i, j] and age[i, j] >= 1.0:
         for k in range(2):
           pos[i, j, k], vel[i, j, k] = obs_pos[i, j, k], obs_vel[i, j, k]
         facing[i, j] = obs_heading[i, j]
-      elif math.isinf(age[i, j]):
-        for k in range(2):
-          pos[i, j, k], vel[i, j, k] = 0.0, 0.0
-      else:
-        pos[i, j, 0], pos[i, j, 1], vel[i, j, 0], vel[i, j, 1] = drift(
-            pos[i, j, 0], pos[i, j, 1], vel[i, j, 0], vel[i, j, 1], c.player_decay)
-    for j in range(objects):
-      conf[i, j] = max(0.0, 1.0 - age[i, j] / c.confidence_cycles)
-    # The ball last: its collision test needs the agent's own position of this cycle.
     if math.isinf(age[i, 0]):
       pos[i, 0, :], vel[i, 0, :] = 0.0, 0.0
     else:
-      _ball(visible[i, 0], obs_pos[i, 0], obs_vel[i, 0], kicked[i], i + 1, fullstate, c, pos[i],
-            vel[i])
-      first, last = (keepers + 1, objects) if i < keepers else (1, keepers + 1)
-      own_kick = kicked[i, 0] != 0.0 or kicked[i, 1] != 0.0
-      if not (own_kick and not visible[i, 0]):
-        _opponent_has_it(visible[i, 0], i + 1, first, last, conf[i], c, pos[i], vel[i])
+      if late_ball:
+        _see_ball(obs_pos[i, 0], obs_vel[i, 0], own_x, own_y, first, last, conf[i], c, pos[i],
+                  vel[i])
+      _sense_ball(kicked[i], late_ball, own_x, own_y, first, last, conf[i], c, pos[i], vel[i])
+    # sense_body: the agent's own state of this cycle.
+    pos[i, me, 0], pos[i, me, 1] = obs_pos[i, me, 0], obs_pos[i, me, 1]
+    vel[i, me, 0], vel[i, me, 1] = obs_vel[i, me, 0], obs_vel[i, me, 1]
+    facing[i, me] = obs_heading[i, me]
+    if not math.isinf(age[i, 0]):
+      _felt_collision(own_x, own_y, own_vx, own_vy, kicked[i], me, conf[i], c, pos[i], vel[i])
+    bvx = vel[i, 0, 0] if keeper else -vel[i, 0, 0]
+    fastest, fd = -1, math.inf
+    for j in range(first, last):
+      if not math.isinf(age[i, j]):
+        dd = (pos[i, j, 0] - pos[i, 0, 0]) ** 2 + (pos[i, j, 1] - pos[i, 0, 1]) ** 2
+        if dd < fd:
+          fastest, fd = j, dd
+    for j in range(1, objects):
+      if j == me:
+        continue
+      if math.isinf(age[i, j]):
+        for k in range(2):
+          pos[i, j, k], vel[i, j, k] = 0.0, 0.0
+        continue
+      if first <= j < last:
+        # The framework's dead reckoning of opponents (updateDynamicObjectForNextCycle): the
+        # one nearest the ball steps 0.3 m toward it, the others 0.25 m (0.5 m past
+        # 1 m/cycle) along x the way the ball goes; a soccer heuristic its players play by.
+        if j == fastest:
+          a = math.atan2(pos[i, 0, 1] - pos[i, j, 1], pos[i, 0, 0] - pos[i, j, 0])
+          pos[i, j, 0] += 0.3 * math.cos(a)
+          pos[i, j, 1] += 0.3 * math.sin(a)
+        else:
+          step = (0.5 if bvx > 1.0 else 0.25) if bvx > 0.0 else -(0.5 if bvx < -1.0 else 0.25)
+          pos[i, j, 0] += step if keeper else -step
+        vel[i, j, 0] *= c.player_decay
+        vel[i, j, 1] *= c.player_decay
+      else:
+        pos[i, j, 0], pos[i, j, 1], vel[i, j, 0], vel[i, j, 1] = drift(
+            pos[i, j, 0], pos[i, j, 1], vel[i, j, 0], vel[i, j, 1], c.player_decay)
+    # A see of this cycle.
+    for j in range(1, objects):
+      if j != me and visible[i, j] and age[i, j] < 1.0:
+        for k in range(2):
+          pos[i, j, k], vel[i, j, k] = obs_pos[i, j, k], obs_vel[i, j, k]
+        facing[i, j] = obs_heading[i, j]
+    if visible[i, 0] and not late_ball:
+      _see_ball(obs_pos[i, 0], obs_vel[i, 0], pos[i, me, 0], pos[i, me, 1], first, last, conf[i],
+                c, pos[i], vel[i])
+
+
+@kernel
+def _take_all(visible, obs_pos, obs_vel, obs_heading, age, i, pos, vel, facing):
+  """A fullstate message, taken as it comes."""
+  for j in range(age.shape[1]):
+    if visible[i, j]:
+      for k in range(2):
+        pos[i, j, k], vel[i, j, k] = obs_pos[i, j, k], obs_vel[i, j, k]
+      facing[i, j] = obs_heading[i, j]
+    elif math.isinf(age[i, j]):
+      for k in range(2):
+        pos[i, j, k], vel[i, j, k] = 0.0, 0.0
+
+
+@kernel
+def _see_ball(seen_pos, seen_vel, own_x, own_y, first, last, conf, c, pos, vel):
+  """The framework's `calculateStateBall`: the seen position; the seen velocity, averaged with
+  the belief's when within 2·ball_rand·|v| in both components; zero while a known opponent
+  is within kickable range of it and the agent (at (own_x, own_y)) is not; a speed over
+  (1 + ball_rand)·ball_speed_max set to the maximum."""
+  pos[0, 0], pos[0, 1] = seen_pos[0], seen_pos[1]
+  tolerance = 2.0 * c.ball_rand * math.sqrt(vel[0, 0] ** 2 + vel[0, 1] ** 2)
+  if abs(seen_vel[0] - vel[0, 0]) <= tolerance and abs(seen_vel[1] - vel[0, 1]) <= tolerance:
+    vel[0, 0], vel[0, 1] = (seen_vel[0] + vel[0, 0]) / 2.0, (seen_vel[1] + vel[0, 1]) / 2.0
+  else:
+    vel[0, 0], vel[0, 1] = seen_vel[0], seen_vel[1]
+  r2 = c.kickable_radius ** 2
+  if (own_x - pos[0, 0]) ** 2 + (own_y - pos[0, 1]) ** 2 > r2:
+    for j in range(first, last):
+      if conf[j] >= c.known_confidence and (
+          (pos[j, 0] - pos[0, 0]) ** 2 + (pos[j, 1] - pos[0, 1]) ** 2 < r2):
+        vel[0, 0], vel[0, 1] = 0.0, 0.0
+        return
+  speed = math.sqrt(vel[0, 0] ** 2 + vel[0, 1] ** 2)
+  if speed > (1.0 + c.ball_rand) * c.ball_speed_max:
+    scale = c.ball_speed_max / speed
+    vel[0, 0], vel[0, 1] = vel[0, 0] * scale, vel[0, 1] * scale
+
+
+@kernel
+def _sense_ball(kicked, late, own_x, own_y, first, last, conf, c, pos, vel):
+  """The framework's ball after sense_body (`updateAgentAndBallAfterSense`): the agent's own
+  kick of last cycle, when the believed ball was kickable; otherwise its free path, and at
+  rest if it ends within kickable range of the known opponent nearest where it was ("opp
+  has it").  After a late see the kick is worked out again from the seen ball, as
+  `predictBallInfoAfterCommand` does."""
+  r2 = c.kickable_radius ** 2
+  near = (own_x - pos[0, 0]) ** 2 + (own_y - pos[0, 1]) ** 2 <= r2
+  if kicked[2] != 0.0 and near:
+    ax, ay = kicked[0], kicked[1]
+    if late:
+      dx, dy = pos[0, 0] - own_x, pos[0, 1] - own_y
+      d = math.sqrt(dx * dx + dy * dy)
+      angle = server.wrap_angle(math.atan2(dy, dx) - kicked[4])
+      a = kicked[2] * c.kick_accel_full * server.kick_effectiveness(
+          d, angle, c.touch, c.kickable_margin, c.kick_dir_weight, c.kick_dist_weight)
+      ax, ay = a * math.cos(kicked[3]), a * math.sin(kicked[3])
+    vx, vy = server.clip_norm(vel[0, 0] + ax, vel[0, 1] + ay, c.ball_speed_max)
+    pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1] = drift(pos[0, 0], pos[0, 1], vx, vy, c.ball_decay)
+    return
+  if kicked[2] == 0.0 and (kicked[0] != 0.0 or kicked[1] != 0.0):
+    # A kick whose command is not known (the see replay hands the true acceleration).
+    vx, vy = server.clip_norm(vel[0, 0] + kicked[0], vel[0, 1] + kicked[1], c.ball_speed_max)
+    pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1] = drift(pos[0, 0], pos[0, 1], vx, vy, c.ball_decay)
+    return
+  nearest, nearest_d = -1, math.inf
+  for j in range(first, last):
+    if conf[j] >= c.known_confidence:
+      d = (pos[j, 0] - pos[0, 0]) ** 2 + (pos[j, 1] - pos[0, 1]) ** 2
+      if d < nearest_d:
+        nearest, nearest_d = j, d
+  pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1] = drift(pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1],
+                                                     c.ball_decay)
+  if nearest >= 0 and (pos[nearest, 0] - pos[0, 0]) ** 2 + (pos[nearest, 1] - pos[0, 1]) ** 2 < r2:
+    vel[0, 0], vel[0, 1] = 0.0, 0.0
 
 
 @kernel
@@ -90,60 +216,53 @@ def _opponent_has_it(seen, me, first, last, conf, c, pos, vel):
 
 
 @kernel
-def _ball(seen, seen_pos, seen_vel, kicked, me, fullstate, c, pos, vel):
-  """One agent's ball belief: its prediction by the server's motion (its own kick, move,
-  decay) and collision with the agent, and on a see the seen position and velocity.
-
-  As the framework's see (`calculateStateBall`), a seen velocity within 2·ball_rand·|v| of
-  the predicted v in both components is averaged with it, and a speed over
-  (1 + ball_rand)·ball_speed_max set to the maximum; a fullstate is taken as it comes.
-  """
-  if seen and fullstate:
-    pos[0, 0], pos[0, 1] = seen_pos[0], seen_pos[1]
-    vel[0, 0], vel[0, 1] = seen_vel[0], seen_vel[1]
-    return
-  vx, vy = server.clip_norm(vel[0, 0] + kicked[0], vel[0, 1] + kicked[1], c.ball_speed_max)
-  pos[0, 0], pos[0, 1], vel[0, 0], vel[0, 1] = drift(pos[0, 0], pos[0, 1], vx, vy, c.ball_decay)
-  _own_collision(pos, vel, me, c)
-  if not seen:
-    return
-  pos[0, 0], pos[0, 1] = seen_pos[0], seen_pos[1]
-  tolerance = 2.0 * c.ball_rand * math.sqrt(vel[0, 0] ** 2 + vel[0, 1] ** 2)
-  if abs(seen_vel[0] - vel[0, 0]) <= tolerance and abs(seen_vel[1] - vel[0, 1]) <= tolerance:
-    vel[0, 0], vel[0, 1] = (seen_vel[0] + vel[0, 0]) / 2.0, (seen_vel[1] + vel[0, 1]) / 2.0
-  else:
-    vel[0, 0], vel[0, 1] = seen_vel[0], seen_vel[1]
-  # A seen speed beyond what the noise allows is taken as the cap.
-  speed = math.sqrt(vel[0, 0] ** 2 + vel[0, 1] ** 2)
-  if speed > (1.0 + c.ball_rand) * c.ball_speed_max:
-    scale = c.ball_speed_max / speed
-    vel[0, 0], vel[0, 1] = vel[0, 0] * scale, vel[0, 1] * scale
-
-
-@kernel
-def _own_collision(pos, vel, me, c):
-  """The server's collision rule on a dead-reckoned ball that ends overlapping the agent.
-
-  The agent's own position is exact (sense_body), so, as the framework's sense_body
-  collision test does, it can tell that the ball hit it: the ball is put touching
-  it along the line of centres and its velocity multiplied by collision_bounce.  A pass that
-  reaches the receiver between two sees stops there instead of flying on through it.
-  (Other players' positions are only beliefs; the same rule applied to them
-  measured worse.)
-  """
-  dx, dy = pos[0, 0] - pos[me, 0], pos[0, 1] - pos[me, 1]
+def _felt_collision(own_x, own_y, own_vx, own_vy, kicked, me, conf, c, pos, vel):
+  """The framework's collision test after sense_body (`updateAgentAndBallAfterSense`): the
+  agent's own velocity, as sense_body reports it, against what its last command predicted.
+  Stopped, or turned back and cut below a quarter, with the ball near: the ball hit it, and
+  is put 0.2 m from it with its velocity times −0.1 (`updateBallForCollision`)."""
+  pvx, pvy, px, py = own_vx, own_vy, own_x, own_y
+  if kicked[7] != 0.0:     # a dash or a turn is predicted on; after a kick it stays as it was
+    pvx, pvy = server.clip_norm(own_vx + kicked[5], own_vy + kicked[6], c.player_speed_max)
+    px, py = own_x + pvx, own_y + pvy
+    pvx, pvy = pvx * c.player_decay, pvy * c.player_decay
+  nvx, nvy = vel[me, 0], vel[me, 1]
+  felt = round(math.sqrt(nvx * nvx + nvy * nvy) * 100.0) / 100.0    # sense_body's 0.01
+  predicted = math.sqrt(pvx * pvx + pvy * pvy)
+  dx, dy = pos[0, 0] - px, pos[0, 1] - py
   d = math.sqrt(dx * dx + dy * dy)
-  if d >= c.touch or d == 0.0:
+  hit = (felt < 1e-4 and predicted > 0.01 and d < 0.8) or (d < c.touch and felt < 1e-4) or (
+      d < c.kickable_radius + 0.5 and felt > 1e-4
+      and ((pvx > 0.0) != (nvx > 0.0) or abs(pvx) < 0.08)
+      and ((pvy > 0.0) != (nvy > 0.0) or abs(pvy) < 0.08)
+      and felt < 0.25 * predicted)
+  if not hit:
     return
-  pos[0, 0], pos[0, 1] = pos[me, 0] + dx * c.touch / d, pos[me, 1] + dy * c.touch / d
-  vel[0, 0] *= c.collision_bounce
-  vel[0, 1] *= c.collision_bounce
+  for j in range(1, pos.shape[0]):
+    if j != me and conf[j] >= c.known_confidence and (
+        (pos[j, 0] - own_x) ** 2 + (pos[j, 1] - own_y) ** 2 <= d * d):
+      return                          # a player nearer than the ball: it hit the player
+  if d == 0.0:
+    return
+  pos[0, 0], pos[0, 1] = px + dx * 0.2 / d, py + dy * 0.2 / d
+  vel[0, 0] *= -0.1
+  vel[0, 1] *= -0.1
 
 
 @kernel
 def own_kick(me, pos, heading, row, c, kicked_out):
-  """Stores the ball acceleration agent object `me`'s command `row` gives, as it believes."""
-  kicked_out[0], kicked_out[1] = 0.0, 0.0
+  """Stores what agent object `me`'s command `row` does, as it believes, for next cycle's
+  sense_body: [0:2] the kick's ball acceleration (zero if the ball is out of reach), [2:5]
+  its power, absolute direction and the body direction it was sent with (a late see's
+  ball works it out again), [5:7] a dash's acceleration, [7] 1 after a dash or a turn
+  (the framework predicts its own velocity on; after a kick it keeps last cycle's)."""
+  kicked_out[:] = 0.0
+  if row[0] == DASH or row[0] == TURN:
+    kicked_out[7] = 1.0
+  if row[0] == DASH:
+    a = row[1] * c.dash_accel_full
+    kicked_out[5] = a * math.cos(heading)
+    kicked_out[6] = a * math.sin(heading)
   if row[0] != KICK:
     return
   dx, dy = pos[0, 0] - pos[me, 0], pos[0, 1] - pos[me, 1]
@@ -152,6 +271,7 @@ def own_kick(me, pos, heading, row, c, kicked_out):
   a = row[1] * kick_gain(me, pos, heading, c)
   angle = heading + row[2] * math.pi
   kicked_out[0], kicked_out[1] = a * math.cos(angle), a * math.sin(angle)
+  kicked_out[2], kicked_out[3], kicked_out[4] = row[1], angle, heading
 
 
 @functools.cache
@@ -162,7 +282,7 @@ def _beliefs_dtype(agents: int) -> np.dtype:
                    ("velocity", np.float64, (agents, objects, 2)),
                    ("heading", np.float64, (agents, objects)),
                    ("confidence", np.float64, (agents, objects)),
-                   ("kicked", np.float64, (agents, 2))])
+                   ("kicked", np.float64, (agents, 8))])
 
 
 class WorldModel:

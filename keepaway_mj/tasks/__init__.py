@@ -108,6 +108,9 @@ range, raises `ValueError` naming it.
   fastest to the ball): the same spaces, longer episodes (see CHANGELOG.md, 0.3.0).
 - 0.4.0: unchanged (its one change, the keepers' pass follow-through, is the policy space's,
   a layer above the task).
+- 0.5.0: the server's see timing, with quantised or limited vision: a keeper's see sent after
+  the think of its cycle reports that cycle's state a cycle later (half the keepers' sees; the
+  takers' none), as the framework's players got them in our harness (see CHANGELOG.md, 0.5.0).
 """
 
 from keepaway_mj.tasks.keepaway import DEFAULTS, TASKS, Environment, Keepaway, load, no_op

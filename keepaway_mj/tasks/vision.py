@@ -123,11 +123,32 @@ def see_schedule(phases_ms: np.ndarray) -> np.ndarray:
   return later > earlier
 
 
+def late_schedule(phases_ms: np.ndarray) -> np.ndarray:
+  """(3, agents) bool: whether the see read in cycle k was sent mid-cycle k − 1, after that
+  cycle's think (its content the state of cycle k − 1), indexed by k mod 3.
+
+  In synch mode the server sends (think) 60 ms into each cycle (synch_offset) and sees on
+  a 37.5 ms grid; a player whose see clock puts its second see of three cycles past 60 ms
+  gets it after it has sent its command, and the framework uses it a cycle later, predicted
+  on by one cycle.  Its sees then come fresh, not at all, and late in turn.
+  """
+  k = np.arange(3, 6)[:, None]
+  later = np.floor((CYCLE_MS * k - phases_ms) / VISION.see_period_ms)
+  sent = phases_ms + later * VISION.see_period_ms          # the last see sent at or before k
+  return (later > np.floor((CYCLE_MS * (k - 1) - phases_ms) / VISION.see_period_ms)) & (
+      sent < CYCLE_MS * k)
+
+
 class _Vision:
   """Shared output assembly."""
 
-  def __init__(self, agents: int):
+  def __init__(self, agents: int, late=None):
     self.agents = agents
+    # Which agents' see clocks run in a phase whose mid-cycle see reaches them after their
+    # think (`late_schedule`); none by default.
+    self._late_agents = np.zeros(agents, bool) if late is None else np.asarray(late, bool)
+    if self._late_agents.shape != (agents,):
+      raise ValueError(f"late: {agents} flags wanted, got shape {self._late_agents.shape}")
     self._own = (np.arange(agents), np.arange(agents) + 1)
     self._shapes = (agents, agents + 1, 2), (agents, agents + 1)
 
@@ -185,7 +206,9 @@ class LimitedVision(_Vision):
   """The server's vision: a 90° cone around body + neck, 3 m all round, quantised, a see
   every 150 ms.
 
-  A see reports the state at the cycle boundary where it is read.  Distances are
+  A see reports the state at the cycle boundary where it is read, but for the agents
+  flagged `late`, whose see sent mid-cycle reports the state of the cycle before
+  (`late_schedule`).  Distances are
   quantised logarithmically and directions rounded to 1°; a perceived velocity is the
   server's report, quantised changes of distance and direction relative to the seer (see
   the module).  Between sees each agent keeps its last perceptions.
@@ -196,7 +219,10 @@ class LimitedVision(_Vision):
   def reset(self, rng, pos, vel, heading, neck):
     n = self.agents
     phases = VISION.see_period_ms // VISION.see_phase_ms
-    self._schedule = see_schedule(rng.integers(0, phases, n) * VISION.see_phase_ms)
+    ph = rng.integers(0, phases, n) * VISION.see_phase_ms
+    self._schedule = see_schedule(ph)
+    self._late = late_schedule(ph) & self._late_agents
+    self._prev = (pos.copy(), vel.copy(), heading.copy(), neck.copy())   # last cycle's state
     self._position = np.zeros((n, n + 1, 2))
     self._velocity = np.zeros((n, n + 1, 2))
     self._facing = np.zeros((n, n + 1))
@@ -206,13 +232,23 @@ class LimitedVision(_Vision):
     return self._see(0, np.ones(n, bool), pos, vel, heading, neck)
 
   def observe(self, cycle, pos, vel, heading, neck):
-    return self._see(cycle, self._schedule[cycle % 3], pos, vel, heading, neck)
+    return self._see(cycle, self._schedule[cycle % 3], pos, vel, heading, neck,
+                     self._late[cycle % 3])
 
-  def _see(self, cycle, sees, pos, vel, heading, neck):
+  def _see(self, cycle, sees, pos, vel, heading, neck, late=None):
     n = self.agents
     visible = np.zeros((n, n + 1), np.bool_)
-    _see_kernel(cycle, sees, pos, vel, heading, neck, self._position, self._velocity,
-                self._facing, self._last_seen, visible, self._settings)
+    if late is None or not late.any():
+      _see_kernel(cycle, sees, pos, vel, heading, neck, self._position, self._velocity,
+                  self._facing, self._last_seen, visible, self._settings)
+    else:
+      _see_kernel(cycle, sees & ~late, pos, vel, heading, neck, self._position, self._velocity,
+                  self._facing, self._last_seen, visible, self._settings)
+      pp, pv, ph, pn = self._prev
+      _see_kernel(cycle - 1, sees & late, pp, pv, ph, pn, self._position, self._velocity,
+                  self._facing, self._last_seen, visible, self._settings)
+    for kept, now in zip(self._prev, (pos, vel, heading, neck)):
+      kept[...] = now
     own = self._own
     self._position[own] = pos[1:]
     self._velocity[own] = vel[1:]

@@ -176,3 +176,34 @@ def test_a_seen_ball_velocity_is_averaged_with_the_prediction_as_the_framework_d
   vel[:, 0] = (1.0, 0.0) if seen[0] < 2.0 else (2.7, 0.0)
   np.testing.assert_allclose(see_ball(env, pos, vel, conf, seen, fullstate), expected,
                              atol=1e-12)
+
+
+def test_a_late_see_works_the_agents_kick_out_again_from_the_ball_it_shows():
+  """`predictBallInfoAfterCommand` after a see that came after the think: keeper 1 kicked a
+  ball it believed 0.1 m from where it was; the late see shows the ball where it was before
+  the kick, and the kick worked out again from there lands the belief where the server put the
+  ball.  Predicted from the belief it kicked with, it would be off."""
+  env = field((0.6, 0.2), (0.0, 0.0))
+  pos, vel, conf = exact_beliefs(env)
+  before = env.physics.positions()[0].copy()
+  wrong = pos.copy()
+  wrong[0, 0] = before + (0.0, 0.1)
+  kicked = np.zeros(KICKED)
+  worldmodel.own_kick(1, wrong[0], 0.0, np.array([KICK, 0.8, 0.1, 0.0]), C, kicked[0])
+  env.step(command(env, 0, KICK, 0.8, 0.1))
+  truth = env.physics.positions()[0]
+  players = env.task.players
+  visible = np.zeros((players, players + 1), bool)
+  visible[np.arange(players), np.arange(players) + 1] = True
+  visible[0, 0] = True
+  obs_pos = np.repeat(env.physics.positions()[None], players, 0)
+  obs_vel = np.repeat(env.physics.velocities()[None], players, 0)
+  obs_pos[0, 0], obs_vel[0, 0] = before, (0.0, 0.0)          # last cycle's ball, seen late
+  age = np.where(visible, 0.0, 1.0)
+  age[0, 0] = 1.0
+  facing = np.zeros((players, players + 1))
+  worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), age, kicked, env.task.keepers,
+                    False, C, pos, vel, facing, conf)
+  np.testing.assert_allclose(pos[0, 0], truth, atol=1e-9)
+  stale = wrong[0, 0] + kicked[0, :2]                        # the kick as first believed
+  assert np.hypot(*(stale - truth)) > 0.05

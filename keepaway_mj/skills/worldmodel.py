@@ -221,13 +221,15 @@ def _felt_collision(own_x, own_y, own_vx, own_vy, kicked, me, conf, c, pos, vel)
   agent's own velocity, as sense_body reports it, against what its last command predicted.
   Stopped, or turned back and cut below a quarter, with the ball near: the ball hit it, and
   is put 0.2 m from it with its velocity times −0.1 (`updateBallForCollision`)."""
-  pvx, pvy, px, py = own_vx, own_vy, own_x, own_y
+  # The framework knows its velocity only as sense_body reports it, the speed to 0.01.
+  pvx, pvy = _sensed(own_vx, own_vy)
+  px, py = own_x, own_y
   if kicked[7] != 0.0:     # a dash or a turn is predicted on; after a kick it stays as it was
-    pvx, pvy = server.clip_norm(own_vx + kicked[5], own_vy + kicked[6], c.player_speed_max)
+    pvx, pvy = server.clip_norm(pvx + kicked[5], pvy + kicked[6], c.player_speed_max)
     px, py = own_x + pvx, own_y + pvy
     pvx, pvy = pvx * c.player_decay, pvy * c.player_decay
-  nvx, nvy = vel[me, 0], vel[me, 1]
-  felt = round(math.sqrt(nvx * nvx + nvy * nvy) * 100.0) / 100.0    # sense_body's 0.01
+  nvx, nvy = _sensed(vel[me, 0], vel[me, 1])
+  felt = math.sqrt(nvx * nvx + nvy * nvy)
   predicted = math.sqrt(pvx * pvx + pvy * pvy)
   dx, dy = pos[0, 0] - px, pos[0, 1] - py
   d = math.sqrt(dx * dx + dy * dy)
@@ -247,6 +249,16 @@ def _felt_collision(own_x, own_y, own_vx, own_vy, kicked, me, conf, c, pos, vel)
   pos[0, 0], pos[0, 1] = px + dx * 0.2 / d, py + dy * 0.2 / d
   vel[0, 0] *= -0.1
   vel[0, 1] *= -0.1
+
+
+@kernel
+def _sensed(vx, vy):
+  """A velocity as sense_body reports it: the speed rounded to 0.01 (`Quantize`)."""
+  speed = math.sqrt(vx * vx + vy * vy)
+  if speed == 0.0:
+    return 0.0, 0.0
+  scale = np.rint(speed * 100.0) / 100.0 / speed
+  return vx * scale, vy * scale
 
 
 @kernel

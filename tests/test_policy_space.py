@@ -138,3 +138,36 @@ def test_a_policy_returning_a_bad_action_is_reported():
     assert "Bad" in str(e) and "7" in str(e)
   else:
     raise AssertionError("a bad action must raise")
+
+
+def _kick_out_of_reach(counted: bool):
+  """Keeper 1 sent a kick last cycle; sense_body now counts it or not.  Returns keeper 1's
+  action this cycle and its believed own kick of last cycle as the world model used it."""
+  env = tasks.load(seed=3, noise=False, vision="quantised")
+  first = env.reset()
+  team = Team(3, 2, 20.0, AlwaysPass())
+  team.reset()
+  team.plan(first.observation)
+  m, w = team.memory[0], team.world
+  m["command"][0], m["kicks_seen"][0] = KICK, 0.0
+  w.kicked[0, :2] = (0.5, 0.0)              # the kick's ball acceleration (as the see replay
+  observation = dict(first.observation)     # hands it: applied whatever the belief's reach)
+  observation["self_kicks"] = np.array([1.0 if counted else 0.0, 0, 0, 0, 0])
+  observation["visible"] = observation["visible"].copy()
+  observation["visible"][:, 0] = False      # no see of the ball this cycle
+  observation["age"] = observation["age"].copy()
+  observation["age"][:, 0] = 1.0
+  before = w.position[0, 0].copy()
+  team.plan(observation)
+  return {k: float(v[0]) for k, v in team.send().items()}, w.position[0, 0] - before
+
+
+def test_a_kick_the_server_did_not_carry_out_is_followed_by_a_silent_cycle():
+  # The framework's ActHandler: "previous message not processed yet; don't send".  Its
+  # world model does not predict the kick either (performedCommands).
+  silent, moved = _kick_out_of_reach(counted=False)
+  assert silent == {"command": 0.0, "power": 0.0, "direction": 0.0, "neck": 0.0}
+  assert np.hypot(*moved) < 1e-9                          # the still ball stays still
+  sent, moved = _kick_out_of_reach(counted=True)
+  assert sent["command"] != 0.0                             # an ordinary cycle
+  assert np.hypot(*moved) > 0.4                             # the counted kick is predicted

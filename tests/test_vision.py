@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import TURN, idle, place
+from conftest import KICK, TURN, idle, place
 from keepaway_mj import tasks
 from keepaway_mj.tasks.vision import (FullVision, LimitedVision, QuantisedVision, quantise_distance,
                                       see_schedule)
@@ -293,3 +293,20 @@ def test_a_seen_velocity_is_the_servers_quantised_report():
   assert abs(obs["velocity"][0, 0, 0] - 0.93) > 0.05
   # The seer's own slot is exact.
   np.testing.assert_array_equal(obs["velocity"][0, 1], [0.2, 0.0])
+
+
+def test_sense_body_counts_only_the_kicks_the_server_carries_out():
+  """`self_kicks` is sense_body's kick count: a kick of a ball in reach counts, one of a ball
+  out of reach is a fault (`Player::kick`) and does not; a new episode counts from 0."""
+  env = tasks.load("keepaway_3v2_quantised", noise=False, seed=4)
+  env.reset()
+  positions = np.array([[0.8, 0.0], [0.0, 0.0], [-9, 9], [9, -9], [-9, -9], [9, 9.5]])
+  place(env, positions, np.zeros((6, 2)), np.zeros(5), np.zeros(5))
+  kick = idle(env)
+  kick["command"][[0, 1]] = KICK         # keeper 1 reaches the ball, keeper 2 does not
+  kick["power"][[0, 1]] = 0.5
+  obs = env.step(kick).observation
+  np.testing.assert_array_equal(obs["self_kicks"], [1, 0, 0, 0, 0])
+  obs = env.step(kick).observation       # the ball is now out of keeper 1's reach too
+  assert obs["self_kicks"][0] == 1 and np.hypot(*env.physics.positions()[0]) > 1.085
+  np.testing.assert_array_equal(env.reset().observation["self_kicks"], np.zeros(5))

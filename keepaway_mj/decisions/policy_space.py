@@ -24,7 +24,7 @@ from keepaway_mj.kernels import kernel
 from keepaway_mj.skills import DECIDE, FIND_BALL, GETOPEN, GOTOBALL, HOLD, PASS
 from keepaway_mj.skills import fastest, worldmodel
 from keepaway_mj.skills.getopen import get_open_command
-from keepaway_mj.server import NONE
+from keepaway_mj.server import KICK, NONE
 from keepaway_mj.skills.gotoball import KEEPERS_FORWARD, go_to_ball, nearest_known_distance
 from keepaway_mj.skills.holdball import hold_ball
 from keepaway_mj.skills.interception import intercept
@@ -152,11 +152,12 @@ def _opponent_within(pos, x, y, first, distance):
 
 
 @kernel
-def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepers,
+def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, kicks, heading, neck, keepers,
                takers_strategy, m, w, c):
   """Every player's beliefs, command and skill for one cycle, each from its own observation.
 
-  `m` is the team's record (`_memory_dtype`), `w` the world model's (`worldmodel.WorldModel`).
+  `m` is the team's record (`_memory_dtype`), `w` the world model's (`worldmodel.WorldModel`),
+  `kicks` each player's sense_body kick count (the observation's `self_kicks`).
   The takers play strategy number `takers_strategy` of `taker.TAKERS`.  For each forward at a
   decision step it also fills its state variables and its teammates from nearest to
   farthest.  Every command goes into the action arrays (`send_row`); a decision replaces its
@@ -166,6 +167,14 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepe
   chase = m.chase
   for i in range(chase.shape[0]):
     chase[i, 2] += 1.0          # cycles since each player's last interception search
+    # sense_body's kick count: a kick sent last cycle that the server did not carry out (the
+    # ball was out of reach) is not predicted, and the framework's ActHandler sends nothing
+    # this cycle ("previous message not processed yet"), so this cycle is a hole.
+    performed = kicks[i] > m.kicks_seen[i]
+    m.kicks_seen[i] = kicks[i]
+    m.hole[i] = 1 if m.command[i] == KICK and not performed else 0
+    if m.hole[i]:
+      w.kicked[i, :] = 0.0
   worldmodel.update(visible, obs_pos, obs_vel, obs_heading, age, w.kicked, keepers,
                     m.fullstate[0] != 0, c, w.position, w.velocity, w.heading, w.confidence)
   deciding = 0
@@ -188,10 +197,10 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepe
 
 
 @kernel
-def _plan(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepers, takers_strategy,
-          memory, world, bundle):
+def _plan(visible, obs_pos, obs_vel, obs_heading, age, kicks, heading, neck, keepers,
+          takers_strategy, memory, world, bundle):
   """`team_cycle` on the team's and the world model's records (one-element arrays)."""
-  return team_cycle(visible, obs_pos, obs_vel, obs_heading, age, heading, neck, keepers,
+  return team_cycle(visible, obs_pos, obs_vel, obs_heading, age, kicks, heading, neck, keepers,
                     takers_strategy, memory[0], world[0], bundle[0])
 
 
@@ -242,6 +251,8 @@ def send_row(i, heading, m, w, c):
   (`as_sent`), and remembers its own kick as it believes it: unrounded, as the framework's
   world model predicts from the command before it is written out."""
   row = m.rows[i]
+  if m.hole[i]:
+    row[:] = 0.0                # decided, but not sent (see `team_cycle`)
   worldmodel.own_kick(i + 1, w.position[i], heading[i], row, c, w.kicked[i])
   m.command[i] = int(row[0])
   m.power[i] = as_sent(row[1], 100.0)
@@ -262,7 +273,8 @@ def _memory_dtype(keepers: int, takers: int) -> np.dtype:
       ("chase", np.float64, (players, 3)),
       ("fullstate", np.int64, (1,)),
       ("command", np.int64, (players,)), ("power", np.float64, (players,)),
-      ("direction", np.float64, (players,)), ("neck", np.float64, (players,))])
+      ("direction", np.float64, (players,)), ("neck", np.float64, (players,)),
+      ("kicks_seen", np.float64, (players,)), ("hole", np.int64, (players,))])
 
 
 class Decision(NamedTuple):
@@ -329,6 +341,8 @@ class Team:
   def reset(self) -> None:
     """Forgets any pass under way and every belief, for a new episode."""
     self.pass_rank[:] = -1
+    m = self.memory[0]
+    m["kicks_seen"], m["hole"], m["command"] = 0.0, 0, 0
     self._forget_chases()
     self.world.reset()
 
@@ -344,8 +358,8 @@ class Team:
     """
     self._heading, self._neck = observation["self_heading"], observation["self_neck"]
     deciding = _plan(observation["visible"], observation["position"], observation["velocity"],
-                     observation["heading"],
-                     observation["age"], self._heading, self._neck, self.keepers, self._takers,
+                     observation["heading"], observation["age"], observation["self_kicks"],
+                     self._heading, self._neck, self.keepers, self._takers,
                      self.memory, self.world.record, self.c)
     if not deciding:
       return []

@@ -193,14 +193,15 @@ class _Stream:
     self.facing = np.zeros((PLAYERS, OBJECTS))
     self.last_seen = np.full((PLAYERS, OBJECTS), -np.inf)
 
-  def observation(self, t, visible, pos, vel, heading, neck):
+  def observation(self, t, visible, pos, vel, heading, neck, kicks):
     own = (np.arange(PLAYERS), np.arange(PLAYERS) + 1)
     self.position[own], self.velocity[own], self.facing[own] = pos[1:], vel[1:], heading
     self.last_seen[own], visible[own] = t, True
     return {"position": self.position.copy(), "velocity": self.velocity.copy(),
             "heading": self.facing.copy(), "visible": visible, "age": t - self.last_seen,
             "self_position": pos[1:].copy(), "self_velocity": vel[1:].copy(),
-            "self_heading": heading.copy(), "self_neck": neck.copy()}
+            "self_heading": heading.copy(), "self_neck": neck.copy(),
+            "self_kicks": np.asarray(kicks, float).copy()}
 
 
 def _kicks(data, i, c):
@@ -273,7 +274,8 @@ def replay(data: dict, policy: str = "hand-2005", wrong_parse: bool = False) -> 
         visible[k] |= seen
         st.last_seen[k, seen] = i - 1
     prev = (pos, vel, heading, neck, see, sees & late_now)
-    obs["server"] = st.observation(i, visible, pos, vel, heading, neck)
+    obs["server"] = st.observation(i, visible, pos, vel, heading, neck,
+                                 data["counts"][i, :, 0])
     st, visible = streams["ours"], np.zeros((PLAYERS, OBJECTS), bool)
     vision._see_kernel(i, sees & ~late_now, pos, vel, heading, neck, st.position, st.velocity,
                        st.facing, st.last_seen, visible, settings)
@@ -281,7 +283,8 @@ def replay(data: dict, policy: str = "hand-2005", wrong_parse: bool = False) -> 
       vision._see_kernel(i - 1, prev_ours[5], *prev_ours[:4], st.position, st.velocity,
                          st.facing, st.last_seen, visible, settings)
     prev_ours = (pos, vel, heading, neck, None, sees & late_now)
-    obs["ours"] = st.observation(i, visible, pos, vel, heading, neck)
+    obs["ours"] = st.observation(i, visible, pos, vel, heading, neck,
+                                 data["counts"][i, :, 0])
     last = i + 1 == len(cycle) or episode[i + 1] != episode[i] or cycle[i + 1] != cycle[i] + 1
     sent = None if last else server_replay._sent(data["counts"][i], data["counts"][i + 1])
     for s, team in teams.items():

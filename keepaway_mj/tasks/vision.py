@@ -16,6 +16,9 @@ first, then players (object i + 1 is agent i):
   age       (agents, objects)     cycles since last seen (inf: never yet)
   self_position, self_velocity (agents, 2), self_heading and self_neck (agents,):
                                   exact, as sense_body reports them every cycle
+  self_kicks      (agents,)       the agent's kicks the server has carried out this
+                                  episode (sense_body's kick count: a kick of a ball
+                                  out of reach does not count)
 
 An agent's own slot always holds its exact state.  Velocities are the server's
 stored ones, after the decay; a see reports them as the server's see does: relative to
@@ -55,6 +58,7 @@ def observation_spec(agents: int):
       ("self_velocity", ((agents, 2), np.float64)),
       ("self_heading", ((agents,), np.float64)),
       ("self_neck", ((agents,), np.float64)),
+      ("self_kicks", ((agents,), np.float64)),
   ])
   return collections.OrderedDict(
       (k, specs.Array(shape, dtype, name=k)) for k, (shape, dtype) in shapes.items())
@@ -151,6 +155,7 @@ class _Vision:
       raise ValueError(f"late: {agents} flags wanted, got shape {self._late_agents.shape}")
     self._own = (np.arange(agents), np.arange(agents) + 1)
     self._shapes = (agents, agents + 1, 2), (agents, agents + 1)
+    self.kicks = np.zeros(agents)     # sense_body's kick counts; the task keeps them
 
   def _observation(self, position, velocity, facing, visible, age, pos, vel, heading, neck):
     # Item by item: a third cheaper than OrderedDict(pairs), and this runs every cycle.
@@ -160,6 +165,7 @@ class _Vision:
     observation["visible"], observation["age"] = visible, age
     observation["self_position"], observation["self_velocity"] = pos[1:].copy(), vel[1:].copy()
     observation["self_heading"], observation["self_neck"] = heading.copy(), neck.copy()
+    observation["self_kicks"] = self.kicks.copy()
     return observation
 
 

@@ -274,8 +274,11 @@ def replay(data: dict, policy: str = "hand-2005", wrong_parse: bool = False) -> 
         visible[k] |= seen
         st.last_seen[k, seen] = i - 1
     prev = (pos, vel, heading, neck, see, sees & late_now)
-    obs["server"] = st.observation(i, visible, pos, vel, heading, neck,
-                                 data["counts"][i, :, 0])
+    # A count that always rises: the replay does not play the framework's silent cycle after
+    # a kick the server did not carry out (its team's last command is ours, not the
+    # framework's), so those cycles show as "→ none" where they differ.
+    kicks = np.full(PLAYERS, float(i))
+    obs["server"] = st.observation(i, visible, pos, vel, heading, neck, kicks)
     st, visible = streams["ours"], np.zeros((PLAYERS, OBJECTS), bool)
     vision._see_kernel(i, sees & ~late_now, pos, vel, heading, neck, st.position, st.velocity,
                        st.facing, st.last_seen, visible, settings)
@@ -283,8 +286,7 @@ def replay(data: dict, policy: str = "hand-2005", wrong_parse: bool = False) -> 
       vision._see_kernel(i - 1, prev_ours[5], *prev_ours[:4], st.position, st.velocity,
                          st.facing, st.last_seen, visible, settings)
     prev_ours = (pos, vel, heading, neck, None, sees & late_now)
-    obs["ours"] = st.observation(i, visible, pos, vel, heading, neck,
-                                 data["counts"][i, :, 0])
+    obs["ours"] = st.observation(i, visible, pos, vel, heading, neck, kicks)
     last = i + 1 == len(cycle) or episode[i + 1] != episode[i] or cycle[i + 1] != cycle[i] + 1
     sent = None if last else server_replay._sent(data["counts"][i], data["counts"][i + 1])
     for s, team in teams.items():

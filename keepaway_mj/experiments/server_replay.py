@@ -141,7 +141,7 @@ def replay(data: dict, policy: str = "hand-2005") -> dict:
     pos = np.vstack([ball[:2], players[:, :2]])
     vel = np.vstack([ball[2:], players[:, 2:4]])
     heading, neck = np.radians(players[:, 4]), np.radians(players[:, 5])
-    task._vision.kicks[:] = data["counts"][i, :, 0]      # sense_body's kick counts
+    task._vision.kicks[:] = i      # always rising: no silent cycle after a kick (see see_replay)
     obs = task._vision.observe(0, pos, vel, heading, neck)
     for f in team.plan(obs):
       team.carry_out(f, team.policy.decide(team.states[f].copy(), f, 0))

@@ -64,6 +64,7 @@ ball, then every player.
 | `visible` | players × objects | seen this cycle |
 | `age` | players × objects | cycles since last seen (`inf` before the first sighting) |
 | `self_position`, `self_velocity`, `self_heading`, `self_neck` | per player | the player's own state (sense_body, every cycle) |
+| `self_kicks` | per player | its kicks the server carried out this episode (sense_body's count: a kick of a ball out of reach does not count) |
 
 - `vision="full"`: 360°, noise-free, every cycle (the paper's Section 6 setting).
 - `vision="limited"`: the server's 90° cone around body + neck, everything within 3 m,
@@ -71,6 +72,9 @@ ball, then every player.
   server's see reports them (quantised changes of distance and direction relative to the
   seer), a see every 150 ms (the paper's Section 5 setting).
 - `vision="quantised"`: the framework's own setting, the same sees but 360°.
+- With either, a keeper's see that the server sends after the think of its cycle reports that
+  cycle's state one cycle later (`age` 1), as the framework's keepers got half their sees in
+  our harness; the takers' all come in their own cycle.
 
 The true state: `env.physics.positions()` (ball, then players), `velocities()` (after the
 decay, as sense_body reports it), `headings()` and `necks()`.
@@ -110,7 +114,9 @@ range, raises `ValueError` naming it.
   a layer above the task).
 - 0.5.0: the server's see timing, with quantised or limited vision: a keeper's see sent after
   the think of its cycle reports that cycle's state a cycle later (half the keepers' sees; the
-  takers' none), as the framework's players got them in our harness (see CHANGELOG.md, 0.5.0).
+  takers' none), as the framework's players got them in our harness; and the observation
+  gains `self_kicks`, sense_body's count of the kicks the server carried out (see
+  CHANGELOG.md, 0.5.0).
 """
 
 from keepaway_mj.tasks.keepaway import DEFAULTS, TASKS, Environment, Keepaway, load, no_op

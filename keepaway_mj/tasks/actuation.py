@@ -44,7 +44,7 @@ def _accelerate(vx, vy, ax, ay, accel_max, speed_max):
 
 @kernel
 def apply_commands(command, power, direction, neck_moment, qpos, qvel, xy_qpos, xy_dof,
-                   heading_qpos, neck_qpos, noise, bundle):
+                   heading_qpos, neck_qpos, noise, bundle, kicks):
   """Applies one cycle's commands to MuJoCo's state in place, ready for one Euler step.
 
   Args:
@@ -56,6 +56,8 @@ def apply_commands(command, power, direction, neck_moment, qpos, qvel, xy_qpos, 
     noise: (3·players + 2,) uniform draws in [0, 1): movement noise for every object,
       then each player's turn noise; or an empty array for no noise.
     bundle: `constants.make()`'s array.
+    kicks: (players,) each player's count of kicks carried out, raised in place as the server
+      counts them for sense_body (`Player::kick`: a kick of a ball out of reach is a fault).
   """
   c = bundle[0]
   players = command.shape[0]
@@ -76,10 +78,12 @@ def apply_commands(command, power, direction, neck_moment, qpos, qvel, xy_qpos, 
     elif command[i] == DASH:
       a = power[i] * c.dash_accel_full
       dvx, dvy = a * math.cos(h), a * math.sin(h)
-    elif command[i] == KICK and power[i] != 0.0:
+    elif command[i] == KICK:
       dx, dy = bx - qpos[xy_qpos[i + 1, 0]], by - qpos[xy_qpos[i + 1, 1]]
       distance = math.sqrt(dx * dx + dy * dy)
-      if distance <= c.kickable_radius:    # out of reach, a kick does nothing
+      if distance <= c.kickable_radius:
+        kicks[i] += 1.0
+      if distance <= c.kickable_radius and power[i] != 0.0:   # out of reach, it does nothing
         f = server.kick_effectiveness(distance, wrap_angle(math.atan2(dy, dx) - h), c.touch,
                                       c.kickable_margin, c.kick_dir_weight, c.kick_dist_weight)
         a = power[i] * c.kick_accel_full * f

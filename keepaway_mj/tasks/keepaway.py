@@ -20,7 +20,7 @@ from dm_env import specs
 from keepaway_mj import field, params
 from keepaway_mj.kernels import kernel
 from keepaway_mj.registry import Registry
-from keepaway_mj.server import COMMANDS, KICK
+from keepaway_mj.server import COMMANDS
 from keepaway_mj.tasks import coach
 from keepaway_mj.tasks.coach import CornerStart, Referee
 from keepaway_mj.tasks.physics import Physics
@@ -63,17 +63,6 @@ def _all_valid(command, power, direction, neck, last_command):
             and -1.0 <= neck[i] <= 1.0):
       return False
   return True
-
-
-@kernel
-def _count_kicks(command, pos, radius, kicks):
-  """Adds each player's kick of a ball in its reach to `kicks`, as the server counts them
-  for sense_body (`Player::kick`: a kick of a ball out of reach is a fault, not counted)."""
-  for i in range(command.shape[0]):
-    if command[i] == KICK:
-      dx, dy = pos[0, 0] - pos[i + 1, 0], pos[0, 1] - pos[i + 1, 1]
-      if dx * dx + dy * dy <= radius * radius:
-        kicks[i] += 1.0
 
 
 @kernel
@@ -141,7 +130,8 @@ class Keepaway(control.Task):
     self.cycle = 0
     self.end_reason = None
     pos, vel, heading, neck = physics.state()
-    self._vision.kicks[:] = 0.0
+    physics.kicks[:] = 0.0
+    self._vision.kicks = physics.kicks          # the observation copies them every cycle
     self._observation = self._vision.reset(self.random, pos, vel, heading, neck)
 
   def state(self) -> dict:
@@ -234,7 +224,6 @@ class Keepaway(control.Task):
     """Applies the players' commands, the speed caps and the movement and turn noise."""
     command, power, direction, neck = self.parse_action(action)   # before any draw
     noise = self.random.random(out=self._noise) if self.noise else _NO_NOISE
-    _count_kicks(command, physics.positions(), params.KICKABLE_RADIUS, self._vision.kicks)
     physics.apply_commands(command, power, direction, neck, noise)
 
   def after_step(self, physics):

@@ -69,11 +69,11 @@ def _collide(qpos, qvel, layout, bundle, warnings):
 
 
 @kernel
-def _apply_commands(command, power, direction, neck, qpos, qvel, layout, noise, bundle):
+def _apply_commands(command, power, direction, neck, qpos, qvel, layout, noise, bundle, kicks):
   """`actuation.apply_commands` with the layout's index arrays."""
   s = layout[0]
   actuation.apply_commands(command, power, direction, neck, qpos, qvel, s.xy_qpos, s.xy_dof,
-                           s.heading_qpos, s.neck_qpos, noise, bundle)
+                           s.heading_qpos, s.neck_qpos, noise, bundle, kicks)
 
 
 class Physics(engine.Physics):
@@ -112,6 +112,7 @@ class Physics(engine.Physics):
     self._cycle_s = params.TIMING.cycle_s
     self.constants = constants.make(self._region(model))
     self.collisions = 0
+    self.kicks = np.zeros(len(self._heading_qpos))   # sense_body's kick counts; the task zeroes them
 
   @staticmethod
   def _region(model) -> float:
@@ -189,4 +190,4 @@ class Physics(engine.Physics):
   def apply_commands(self, command, power, direction, neck, noise) -> None:
     """Applies one cycle's checked commands (see `actuation.apply_commands`)."""
     _apply_commands(command, power, direction, neck, self._qpos, self._qvel, self.layout, noise,
-                    self.constants)
+                    self.constants, self.kicks)

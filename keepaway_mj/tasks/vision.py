@@ -115,6 +115,34 @@ def _see_kernel(cycle, sees, pos, vel, heading, neck, position, velocity, facing
       visible[i, j] = True
 
 
+@kernel
+def _timed_see(cycle, sees, late, pos, vel, heading, neck, prev_pos, prev_vel, prev_heading,
+               prev_neck, position, velocity, facing, last_seen, visible, see):
+  """One cycle of sees in one call: `_see_kernel` of this cycle's state for the agents whose
+  see came in time, of last cycle's (`prev_*`, then overwritten with this cycle's) for those
+  whose see came after their think; then every agent's own slot, exact."""
+  n = sees.shape[0]
+  now, then = np.zeros(n, np.bool_), np.zeros(n, np.bool_)
+  for i in range(n):
+    now[i] = sees[i] and not late[i]
+    then[i] = sees[i] and late[i]
+  _see_kernel(cycle, now, pos, vel, heading, neck, position, velocity, facing, last_seen,
+              visible, see)
+  if then.any():
+    _see_kernel(cycle - 1, then, prev_pos, prev_vel, prev_heading, prev_neck, position,
+                velocity, facing, last_seen, visible, see)
+  prev_pos[:] = pos
+  prev_vel[:] = vel
+  prev_heading[:] = heading
+  prev_neck[:] = neck
+  for i in range(n):
+    position[i, i + 1] = pos[i + 1]
+    velocity[i, i + 1] = vel[i + 1]
+    facing[i, i + 1] = heading[i]
+    last_seen[i, i + 1] = cycle
+    visible[i, i + 1] = True
+
+
 def see_schedule(phases_ms: np.ndarray) -> np.ndarray:
   """(3, agents) bool: whether agent a gets a see in cycle k, indexed by k mod 3.
 
@@ -229,6 +257,7 @@ class LimitedVision(_Vision):
     self._schedule = see_schedule(ph)
     self._late = late_schedule(ph) & self._late_agents
     self._prev = (pos.copy(), vel.copy(), heading.copy(), neck.copy())   # last cycle's state
+    self._no_late = np.zeros(n, bool)
     self._position = np.zeros((n, n + 1, 2))
     self._velocity = np.zeros((n, n + 1, 2))
     self._facing = np.zeros((n, n + 1))
@@ -244,23 +273,9 @@ class LimitedVision(_Vision):
   def _see(self, cycle, sees, pos, vel, heading, neck, late=None):
     n = self.agents
     visible = np.zeros((n, n + 1), np.bool_)
-    if late is None or not late.any():
-      _see_kernel(cycle, sees, pos, vel, heading, neck, self._position, self._velocity,
-                  self._facing, self._last_seen, visible, self._settings)
-    else:
-      _see_kernel(cycle, sees & ~late, pos, vel, heading, neck, self._position, self._velocity,
-                  self._facing, self._last_seen, visible, self._settings)
-      pp, pv, ph, pn = self._prev
-      _see_kernel(cycle - 1, sees & late, pp, pv, ph, pn, self._position, self._velocity,
-                  self._facing, self._last_seen, visible, self._settings)
-    for kept, now in zip(self._prev, (pos, vel, heading, neck)):
-      kept[...] = now
-    own = self._own
-    self._position[own] = pos[1:]
-    self._velocity[own] = vel[1:]
-    self._facing[own] = heading
-    self._last_seen[own] = cycle
-    visible[own] = True
+    _timed_see(cycle, sees, self._no_late if late is None else late, pos, vel, heading, neck,
+               *self._prev, self._position, self._velocity, self._facing, self._last_seen,
+               visible, self._settings)
     return self._observation(self._position.copy(), self._velocity.copy(), self._facing.copy(),
                              visible, cycle - self._last_seen, pos, vel, heading, neck)
 

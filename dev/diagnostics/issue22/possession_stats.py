@@ -1,4 +1,4 @@
-"""Possession statistics from logs: server (rcg) vs ours (gap_stats.ours). python poss.py DIR VISION N"""
+"""Possession statistics from logs: server (rcg) vs ours (gap_stats.ours). POLICY=hold python possession_stats.py DIR VISION N (default policy hand-2005)"""
 import os, sys, collections
 import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', 'scripts'))
@@ -41,5 +41,5 @@ def stats(data, label):
   print('   hazard', ' '.join('%d:%.3f' % (s, haz[s] / atrisk[s]) for s in range(1, 13)))
 srv = sr.read_game_log(D + '/keepaway.rcg', D + '/keepaway.kwy', n)
 stats(srv, 'server')
-ours = gap_stats.ours('hand-2005', vision, n, 0)
+ours = gap_stats.ours(os.environ.get('POLICY', 'hand-2005'), vision, n, 0)
 stats(ours, 'ours  ')

@@ -47,7 +47,7 @@ def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, fullsta
       conf[i, j] = max(0.0, 1.0 - age[i, j] / c.confidence_cycles)
     if visible[i, 0] and fullstate:
       _take_all(visible, obs_pos, obs_vel, obs_heading, age, i, pos, vel, facing)
-      _opponent_has_it(True, me, first, last, conf[i], c, pos[i], vel[i])
+      _opponent_has_it(pos[i, me, 0], pos[i, me, 1], first, last, conf[i], c, pos[i], vel[i])
       continue
     # The framework's order (WorldModel::updateAll): a see that came after last cycle's
     # think (state of last cycle) first, then this cycle's sense_body (the ball, then the
@@ -139,13 +139,8 @@ def _see_ball(seen_pos, seen_vel, own_x, own_y, first, last, conf, c, pos, vel):
     vel[0, 0], vel[0, 1] = (seen_vel[0] + vel[0, 0]) / 2.0, (seen_vel[1] + vel[0, 1]) / 2.0
   else:
     vel[0, 0], vel[0, 1] = seen_vel[0], seen_vel[1]
-  r2 = c.kickable_radius ** 2
-  if (own_x - pos[0, 0]) ** 2 + (own_y - pos[0, 1]) ** 2 > r2:
-    for j in range(first, last):
-      if conf[j] >= c.known_confidence and (
-          (pos[j, 0] - pos[0, 0]) ** 2 + (pos[j, 1] - pos[0, 1]) ** 2 < r2):
-        vel[0, 0], vel[0, 1] = 0.0, 0.0
-        return
+  if _opponent_has_it(own_x, own_y, first, last, conf, c, pos, vel):
+    return
   speed = math.sqrt(vel[0, 0] ** 2 + vel[0, 1] ** 2)
   if speed > (1.0 + c.ball_rand) * c.ball_speed_max:
     scale = c.ball_speed_max / speed
@@ -191,28 +186,21 @@ def _sense_ball(kicked, late, own_x, own_y, first, last, conf, c, pos, vel):
 
 
 @kernel
-def _opponent_has_it(seen, me, first, last, conf, c, pos, vel):
-  """The framework's rule: the ball's velocity is believed zero while a known opponent
-  (objects [first, last)) can kick it.
-
-  On a see (WorldModelUpdate.cc `calculateStateBall`) any opponent within kickable range
-  of the seen ball counts, unless the ball is kickable by the agent too; when dead-reckoned
-  (`updateDynamicObjectForNextCycle`, not after the agent's own kick, which it predicts
-  instead) the opponent nearest the ball does.  Without it a taker with exact vision chases
-  the ball's free path, which the holder's next kick cancels, and turns every cycle.
-  """
-  bx, by = pos[0, 0], pos[0, 1]
-  if seen and (pos[me, 0] - bx) ** 2 + (pos[me, 1] - by) ** 2 <= c.kickable_radius ** 2:
-    return
-  nearest, nearest_d = -1, math.inf
+def _opponent_has_it(own_x, own_y, first, last, conf, c, pos, vel):
+  """The framework's "opp has it" on a see (`calculateStateBall`): the ball's velocity is
+  believed zero, and True returned, while a known opponent (objects [first, last)) is within
+  kickable range of it and the agent (at (own_x, own_y)) is not.  Without it a taker with
+  exact vision chases the ball's free path, which the holder's next kick cancels, and turns
+  every cycle."""
+  r2 = c.kickable_radius ** 2
+  if (own_x - pos[0, 0]) ** 2 + (own_y - pos[0, 1]) ** 2 <= r2:
+    return False
   for j in range(first, last):
-    if conf[j] < c.known_confidence:
-      continue
-    d = (pos[j, 0] - bx) ** 2 + (pos[j, 1] - by) ** 2
-    if d < nearest_d:
-      nearest, nearest_d = j, d
-  if nearest >= 0 and nearest_d < c.kickable_radius ** 2:
-    vel[0, 0], vel[0, 1] = 0.0, 0.0
+    if conf[j] >= c.known_confidence and (
+        (pos[j, 0] - pos[0, 0]) ** 2 + (pos[j, 1] - pos[0, 1]) ** 2 < r2):
+      vel[0, 0], vel[0, 1] = 0.0, 0.0
+      return True
+  return False
 
 
 @kernel

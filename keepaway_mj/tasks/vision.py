@@ -167,8 +167,7 @@ def late_schedule(phases_ms: np.ndarray) -> np.ndarray:
   k = np.arange(3, 6)[:, None]
   later = np.floor((CYCLE_MS * k - phases_ms) / VISION.see_period_ms)
   sent = phases_ms + later * VISION.see_period_ms          # the last see sent at or before k
-  return (later > np.floor((CYCLE_MS * (k - 1) - phases_ms) / VISION.see_period_ms)) & (
-      sent < CYCLE_MS * k)
+  return see_schedule(phases_ms) & (sent < CYCLE_MS * k)
 
 
 class _Vision:
@@ -181,7 +180,6 @@ class _Vision:
     self._late_agents = np.zeros(agents, bool) if late is None else np.asarray(late, bool)
     if self._late_agents.shape != (agents,):
       raise ValueError(f"late: {agents} flags wanted, got shape {self._late_agents.shape}")
-    self._own = (np.arange(agents), np.arange(agents) + 1)
     self._shapes = (agents, agents + 1, 2), (agents, agents + 1)
     self.kicks = np.zeros(agents)     # sense_body's kick counts; the task keeps them
 

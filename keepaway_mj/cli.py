@@ -260,7 +260,8 @@ def run_policy_eval(config: pe.EvalConfig) -> None:
 @EXPERIMENTS.add("conformance", label="our benchmark policies beside the real soccer server's "
                  "(needs server/build.sh)")
 def run_conformance(config: conformance.ConformanceConfig) -> None:
-  with Bar(total=2 * config.episodes * len(config.policies()), unit="episode") as bar:
+  total = (config.our_episodes() + config.episodes) * len(config.policies())
+  with Bar(total=total, unit="episode") as bar:
     result = conformance.run(config, progress=bar)
   print(conformance.markdown(result), end="")
   print(f"wrote {config.out}/conformance.json, conformance.md, conformance.csv and histograms.png")

@@ -88,11 +88,12 @@ def message_log_name(k):
   return f"keeper{k + 1}.msg" if k < KEEPERS else f"taker{k - KEEPERS + 1}.msg"
 
 
-def with_message_log(cmd, folder, k):
+def with_message_log(cmd, folder, k, levels="1,458"):
   """`cmd` logging every server message (level 1: SenseHandler.cc analyzeMessage logs each as
   it arrives) and its ball velocity after each see (level 458, WorldModelUpdate.cc
-  calculateStateBall's "final ball vel"), with main.cc's `-l 1,458 -o FILE`."""
-  return cmd if folder is None else cmd + ["-l", "1,458", "-o", os.path.join(
+  calculateStateBall's "final ball vel"), with main.cc's `-l 1,458 -o FILE`; `levels` may add
+  others (101: BasicPlayer.cc kickBallCloseToBody's believed ball at each hold kick)."""
+  return cmd if folder is None else cmd + ["-l", levels, "-o", os.path.join(
       folder, message_log_name(k))]
 
 
@@ -206,6 +207,9 @@ def main():
                  help="each player logs every message the server sends it and its ball "
                       "velocity after each see (`-l 1,458 -o`) to DIR/keeper1..3.msg, "
                       "taker1..2.msg")
+  p.add_argument("--player-log-levels", default="1,458", metavar="LEVELS",
+                 help="the players' log levels with --player-log (default 1,458; must "
+                      "include 1 and 458, which the see replay reads)")
   p.add_argument("--timeout", type=float, default=3600,
                  help="give up after this many wall-clock seconds (default 3600)")
   p.add_argument("--bin", help="folder with rcssserver and keepaway_player (default: "
@@ -213,6 +217,10 @@ def main():
   p.add_argument("--server-option", action="append", default=[], metavar="NAME=VALUE",
                  help="an extra server::NAME=VALUE (repeatable; overrides the reference)")
   args = p.parse_args()
+  levels = args.player_log_levels.split(",")
+  if not all(x.isdigit() for x in levels) or not {"1", "458"} <= set(levels):
+    p.error(f"--player-log-levels must be numbers joined by commas, 1 and 458 among them; got "
+            f"{args.player_log_levels!r}")
   if args.episodes < 1:
     p.error("--episodes must be at least 1")
 
@@ -335,10 +343,10 @@ def main():
     else:
       wait_for(lambda: udp_bound(port), 20, "the server to bind its port")
     for i in range(KEEPERS):     # the first team to connect plays on the left: keepers first
-      spawn(with_message_log(keeper_cmd, player_log, i), f"keeper{i + 1}.log")
+      spawn(with_message_log(keeper_cmd, player_log, i, args.player_log_levels), f"keeper{i + 1}.log")
     wait_for(lambda: server_log().count("player (keepers ") >= KEEPERS, 20, "the keepers")
     for i in range(TAKERS):
-      spawn(with_message_log(taker_cmd, player_log, KEEPERS + i), f"taker{i + 1}.log")
+      spawn(with_message_log(taker_cmd, player_log, KEEPERS + i, args.player_log_levels), f"taker{i + 1}.log")
     wait_for(lambda: server_log().count("player (takers ") >= TAKERS, 20, "the takers")
 
     last = time.time()

@@ -18,12 +18,17 @@ from test_server_replay import AGREEMENT_FLOORS
 pytestmark = pytest.mark.server
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 EPISODES = 300
+# Ours costs seconds, the server minutes: more of ours, so that the interval of the row is the
+# server's.  (At 300 a side, our seed-0 Always Hold happens to sit low, 2.80 s against 2.86 s
+# over 2,000 episodes.)
+OURS_EPISODES = 2000
 
 
 @pytest.fixture(scope="module")
 def quantised(server_bin, tmp_path_factory):
   config = conformance.ConformanceConfig(policy=("hold", "random"), vision="quantised",
-                                         episodes=EPISODES, out=str(tmp_path_factory.mktemp("c")),
+                                         episodes=EPISODES, ours_episodes=OURS_EPISODES,
+                                         out=str(tmp_path_factory.mktemp("c")),
                                          server_bin=server_bin, server_timeout=900.0)
   return config, conformance.run(config)
 
@@ -35,14 +40,13 @@ def overlap(row) -> bool:
 
 
 def test_always_hold_is_near_the_servers(quantised):
-  # Not within its interval since 0.5.0: with quantised vision ours plays Always Hold about 4%
-  # shorter than the server (2.86 ± 0.04 s over 2,000 episodes against 2.90–3.02 s in five
-  # server runs; 0.4.0, every see read fresh, 2.88 s), so at 300 episodes a side the two
-  # intervals overlap only about three runs in four; issue 22 tracks it.  This bound catches
-  # a game that drifts further from the server's.
+  # Not within its interval since 0.5.0: with quantised vision ours plays Always Hold 4–9%
+  # shorter than the server (2.86 ± 0.04 s over 2,000 episodes; the server's runs of 200–1,000
+  # episodes gave 2.90–3.06 s, and 3.13 s in a CI run of 300); issue 22 tracks it.  This bound
+  # catches a game that drifts further from the server's.
   _, result = quantised
   row = result["rows"]["hold"]
-  assert row["ours"]["episodes"] == row["server"]["episodes"] == EPISODES
+  assert row["ours"]["episodes"] == OURS_EPISODES and row["server"]["episodes"] == EPISODES
   assert abs(row["ours_over_server"] - 1) < 0.10, row
 
 

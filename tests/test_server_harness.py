@@ -78,11 +78,12 @@ def test_the_cone_is_the_servers_own_90_degrees(tmp_path, server_bin):
 @pytest.fixture(scope="module")
 def logged_game(tmp_path_factory, server_bin):
   """5 episodes of Always Hold with quantised vision, with the game log and every player's
-  log of the server's messages (`--player-log`)."""
+  log of the server's messages and of its hold kicks (`--player-log`, level 101 added)."""
   out = tmp_path_factory.mktemp("server_logged")
   r = subprocess.run([sys.executable, RUN, "--policy", "hold", "--vision", "quantised",
                       "--episodes", "5", "--out", str(out), "--bin", server_bin, "--timeout",
-                      "300", "--game-log", "--player-log", str(out / "msg")],
+                      "300", "--game-log", "--player-log", str(out / "msg"),
+                      "--player-log-levels", "1,101,458"],
                      capture_output=True, text=True)
   assert r.returncode == 0, r.stdout + r.stderr
   with open(out / "run.json") as f:
@@ -104,6 +105,21 @@ def test_player_log_holds_each_players_messages(logged_game):
     senses, sees = text.count("(sense_body "), text.count("(see ")
     assert senses > 100 and 0.5 * senses < sees < 0.8 * senses, (name, senses, sees)
   assert players == {("l", 1), ("l", 2), ("l", 3), ("r", 1), ("r", 2)}
+
+
+def test_player_log_levels_add_the_hold_kicks(logged_game, tmp_path):
+  """Level 101: every hold kick with the ball it believed, `(kick P A), vecDesired (X,Y) ANG
+  posDes(X,Y)`; Always Hold's keepers make them.  Levels without 1 and 458 are refused."""
+  out, _ = logged_game
+  kicks = sum(len(re.findall(r"^ *\d+: \(kick [-\d.]+ [-\d.]+\), vecDesired",
+                             (out / "msg" / f"keeper{k}.msg").read_text(errors="replace"), re.M))
+              for k in (1, 2, 3))
+  assert kicks > 20, kicks
+  r = subprocess.run([sys.executable, RUN, "--policy", "hold", "--episodes", "1", "--out",
+                      str(tmp_path), "--player-log", str(tmp_path / "m"),
+                      "--player-log-levels", "101"], capture_output=True, text=True)
+  assert r.returncode == 2 and "1 and 458" in r.stderr, r.stderr
+  assert not (tmp_path / "m").exists()
 
 
 def test_player_log_sees_match_the_game_log(logged_game):

@@ -49,6 +49,9 @@ class ConformanceConfig(Config):
                        "(with our 'opp has it' patch); limited: its sees in a 90° cone "
                        "(visible_angle=90)", choices=VISIONS)
   episodes: int = option(500, "episodes of each policy on each side", positive=True)
+  ours_episodes: int | None = option(None, "episodes of each policy on our side, if more "
+                                     "(ours costs seconds, the server minutes: a tighter "
+                                     "interval on ours; default: --episodes)", positive=True)
   seed: int = seed_option()
   out: str = option("results/conformance", "the results folder", path="folder")
   server_bin: str | None = option(None, "the folder with rcssserver and keepaway_player "
@@ -58,6 +61,9 @@ class ConformanceConfig(Config):
 
   def policies(self) -> tuple[str, ...]:
     return self.policy or tuple(FRAMEWORK)
+
+  def our_episodes(self) -> int:
+    return self.ours_episodes or self.episodes
 
   def check(self) -> None:
     super().check()
@@ -126,8 +132,8 @@ def run(config: ConformanceConfig, progress=None) -> dict:
   for name in config.policies():
     if progress is not None:
       progress.set_description(f"{name}: ours")
-    ends = benchmarks.evaluate(name, config.episodes, config.seed, Game(vision=config.vision),
-                               progress)
+    ends = benchmarks.evaluate(name, config.our_episodes(), config.seed,
+                               Game(vision=config.vision), progress)
     ours = benchmarks.summarize(ends)
     if progress is not None:
       progress.set_description(f"{name}: server")
@@ -164,8 +170,11 @@ def markdown(result: dict) -> str:
   lines = [f"| {' | '.join(COLUMNS)} |", "|" + "---|" * len(COLUMNS)]
   lines += [f"| {' | '.join(_cells(n, r))} |" for n, r in result["rows"].items()]
   build = cond["server_build"] or {}
-  lines += ["", f"3v2 on 20 m, the framework's takers, {c['vision']} vision, {c['episodes']} "
-            f"episodes a side (ours from seed {c['seed']}); means with 95% intervals; "
+  ours_n = c.get("ours_episodes") or c["episodes"]
+  sides = (f"{c['episodes']} episodes a side" if ours_n == c["episodes"] else
+           f"{ours_n} episodes of ours, {c['episodes']} of the server's")
+  lines += ["", f"3v2 on 20 m, the framework's takers, {c['vision']} vision, {sides} "
+            f"(ours from seed {c['seed']}); means with 95% intervals; "
             f"verdict 'same' where Welch's p ≥ {SAME}. Measured {cond['date']} on "
             f"{cond['cores']} cores ({cond['machine']}), load average "
             f"{cond['load_average'][0]:.2f} at the end; server build {build.get('key', '?')}, "

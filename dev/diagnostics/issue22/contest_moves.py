@@ -5,6 +5,7 @@ import os, sys, collections
 import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', 'scripts'))
 import gap_stats
+from reset_rows import drop_reset
 from keepaway_mj.experiments import server_replay as sr
 D, vision, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
 R2 = 1.085 ** 2
@@ -32,5 +33,5 @@ def moves(data, label):
   for s in 'KTB':
     row = {w: kicks[(s, w)] for w in ('kt', 'k-', '-t', '--')}; m = sum(row.values())
     if m: print('  kicks in %s: ' % s + ' '.join('%s %.2f (speed after %.2f)' % (w, row[w] / m, np.mean(spd[(s, w)]) if spd[(s, w)] else 0) for w in row))
-moves(sr.read_game_log(D + '/keepaway.rcg', D + '/keepaway.kwy', n), 'server')
+moves(drop_reset(sr.read_game_log(D + '/keepaway.rcg', D + '/keepaway.kwy', n)), 'server')
 moves(gap_stats.ours(os.environ.get('POLICY', 'hand-2005'), vision, n, 0), 'ours  ')

@@ -4,6 +4,7 @@ import os, sys
 import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', 'scripts'))
 import gap_stats
+from reset_rows import drop_reset
 from keepaway_mj.experiments import server_replay as sr
 D, vision, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
 R2 = 1.085 ** 2
@@ -25,5 +26,5 @@ def phases(data, label):
   reached = a[:, 1] < a[:, 0]
   print('   reached in %.3f of episodes; among them length %.2f, first %.2f, after %.2f' % (reached.mean(), a[reached, 0].mean(), a[reached, 1].mean(), a[reached, 2].mean()))
   print('   not reached: length %.2f' % a[~reached, 0].mean())
-phases(sr.read_game_log(D + '/keepaway.rcg', D + '/keepaway.kwy', n), 'server')
+phases(drop_reset(sr.read_game_log(D + '/keepaway.rcg', D + '/keepaway.kwy', n)), 'server')
 phases(gap_stats.ours(os.environ.get('POLICY', 'hand-2005'), vision, n, 0), 'ours  ')

@@ -3,6 +3,7 @@ import os, sys, collections
 import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', 'scripts'))
 import gap_stats
+from reset_rows import drop_reset
 from keepaway_mj.experiments import server_replay as sr
 D, vision, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
 R2 = 1.085 ** 2
@@ -39,7 +40,7 @@ def stats(data, label):
   print(label, 'episodes', len(set(ep.tolist())), 'possessions', tot, {k: round(v / tot, 4) for k, v in sorted(out.items())},
         'leave mean %.2f' % np.mean(leave), 'after leaving', {k: round(v / la, 4) for k, v in sorted(after.items())})
   print('   hazard', ' '.join('%d:%.3f' % (s, haz[s] / atrisk[s]) for s in range(1, 13)))
-srv = sr.read_game_log(D + '/keepaway.rcg', D + '/keepaway.kwy', n)
+srv = drop_reset(sr.read_game_log(D + '/keepaway.rcg', D + '/keepaway.kwy', n))
 stats(srv, 'server')
 ours = gap_stats.ours(os.environ.get('POLICY', 'hand-2005'), vision, n, 0)
 stats(ours, 'ours  ')

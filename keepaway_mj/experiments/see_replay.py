@@ -193,10 +193,13 @@ class _Stream:
     self.facing = np.zeros((PLAYERS, OBJECTS))
     self.last_seen = np.full((PLAYERS, OBJECTS), -np.inf)
 
-  def observation(self, t, visible, pos, vel, heading, neck, kicks):
-    own = (np.arange(PLAYERS), np.arange(PLAYERS) + 1)
-    self.position[own], self.velocity[own], self.facing[own] = pos[1:], vel[1:], heading
-    self.last_seen[own], visible[own] = t, True
+  def observation(self, t, visible, pos, vel, heading, neck, kicks, now, then, prev_pos):
+    """The observation of cycle t, the own slots as the task's vision fills them
+    (`vision._own_slot`): `now`, `then` the players whose see of this cycle, or of last
+    cycle's state (`prev_pos`), arrived."""
+    vision._own_slot(t, now, then, pos, vel, heading,
+                     pos if prev_pos is None else prev_pos, self.position, self.velocity,
+                     self.facing, self.last_seen, visible)
     return {"position": self.position.copy(), "velocity": self.velocity.copy(),
             "heading": self.facing.copy(), "visible": visible, "age": t - self.last_seen,
             "self_position": pos[1:].copy(), "self_velocity": vel[1:].copy(),
@@ -264,8 +267,10 @@ def replay(data: dict, policy: str = "hand-2005", wrong_parse: bool = False) -> 
       seen = server_see(row, pos, vel, heading[k] + neck[k], k + 1, st.position[k],
                         st.velocity[k], st.facing[k], teams["server"].world.velocity[k], decay)
       visible[k], st.last_seen[k, seen] = seen, i
+    late_in, prev_pos = np.zeros(PLAYERS, bool), pos
     if prev is not None:
       ppos, pvel, phead, pneck, psee, plate = prev
+      late_in, prev_pos = plate, ppos
       for k in np.flatnonzero(plate):
         row = psee[k].copy()
         row[:, 1] *= sign
@@ -278,15 +283,17 @@ def replay(data: dict, policy: str = "hand-2005", wrong_parse: bool = False) -> 
     # a kick the server did not carry out (its team's last command is ours, not the
     # framework's), so those cycles show as "→ none" where they differ.
     kicks = np.full(PLAYERS, float(i))
-    obs["server"] = st.observation(i, visible, pos, vel, heading, neck, kicks)
+    obs["server"] = st.observation(i, visible, pos, vel, heading, neck, kicks, sees & ~late_now,
+                                   late_in, prev_pos)
     st, visible = streams["ours"], np.zeros((PLAYERS, OBJECTS), bool)
     vision._see_kernel(i, sees & ~late_now, pos, vel, heading, neck, st.position, st.velocity,
                        st.facing, st.last_seen, visible, settings)
     if prev_ours is not None:                  # our vision's late sees, as the server's came
       vision._see_kernel(i - 1, prev_ours[5], *prev_ours[:4], st.position, st.velocity,
                          st.facing, st.last_seen, visible, settings)
+    obs["ours"] = st.observation(i, visible, pos, vel, heading, neck, kicks, sees & ~late_now,
+                                 late_in, prev_pos)
     prev_ours = (pos, vel, heading, neck, None, sees & late_now)
-    obs["ours"] = st.observation(i, visible, pos, vel, heading, neck, kicks)
     last = i + 1 == len(cycle) or episode[i + 1] != episode[i] or cycle[i + 1] != cycle[i] + 1
     sent = None if last else server_replay._sent(data["counts"][i], data["counts"][i + 1])
     for s, team in teams.items():

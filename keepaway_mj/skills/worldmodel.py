@@ -53,7 +53,11 @@ def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, fullsta
     # think (state of last cycle) first, then this cycle's sense_body (the ball, then the
     # players, each dead-reckoned one cycle), then a see of this cycle.
     late_ball = visible[i, 0] and age[i, 0] >= 1.0
-    own_x, own_y = pos[i, me, 0], pos[i, me, 1]      # last cycle's, exact
+    # Where the agent believed itself last cycle; a late see places it there anew.
+    if visible[i, me] and age[i, me] >= 1.0:
+      own_x, own_y = obs_pos[i, me, 0], obs_pos[i, me, 1]
+    else:
+      own_x, own_y = pos[i, me, 0], pos[i, me, 1]
     own_vx, own_vy = vel[i, me, 0], vel[i, me, 1]
     for j in range(1, objects):
       if j != me and visible[i, j] and age[i, j] >= 1.0:
@@ -67,12 +71,14 @@ def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, fullsta
         _see_ball(obs_pos[i, 0], obs_vel[i, 0], own_x, own_y, first, last, conf[i], c, pos[i],
                   vel[i])
       _sense_ball(kicked[i], late_ball, own_x, own_y, first, last, conf[i], c, pos[i], vel[i])
-    # sense_body: the agent's own state of this cycle.
-    pos[i, me, 0], pos[i, me, 1] = obs_pos[i, me, 0], obs_pos[i, me, 1]
+    # sense_body: the agent's own velocity and body of this cycle, and its position
+    # dead-reckoned (`_own_position`) until a see of this cycle places it.
     vel[i, me, 0], vel[i, me, 1] = obs_vel[i, me, 0], obs_vel[i, me, 1]
     facing[i, me] = obs_heading[i, me]
-    if not math.isinf(age[i, 0]):
-      _felt_collision(own_x, own_y, own_vx, own_vy, kicked[i], me, conf[i], c, pos[i], vel[i])
+    _own_position(own_x, own_y, own_vx, own_vy, kicked[i], me, not math.isinf(age[i, 0]),
+                  conf[i], c, pos[i], vel[i])
+    if visible[i, me] and age[i, me] < 1.0:
+      pos[i, me, 0], pos[i, me, 1] = obs_pos[i, me, 0], obs_pos[i, me, 1]
     bvx = vel[i, 0, 0] if keeper else -vel[i, 0, 0]
     fastest, fd = -1, math.inf
     for j in range(first, last):
@@ -204,11 +210,32 @@ def _opponent_has_it(own_x, own_y, first, last, conf, c, pos, vel):
 
 
 @kernel
+def _own_position(own_x, own_y, own_vx, own_vy, kicked, me, ball_known, conf, c, pos, vel):
+  """The agent's position after sense_body, as the framework dead-reckons it from last
+  cycle's belief (`updateAgentAndBallAfterSense`): moved by the velocity sense_body reports
+  (÷ player_decay: the move that left it so), exact but for a collision, which the server
+  undoes and the report does not show; where the framework feels a collision
+  (`_felt_collision`), moved as its last command predicted.  The true place comes back with
+  the next see."""
+  hit, px, py = False, own_x, own_y
+  if ball_known:
+    hit, px, py = _felt_collision(own_x, own_y, own_vx, own_vy, kicked, me, conf, c, pos, vel)
+  if hit:
+    pos[me, 0], pos[me, 1] = px, py
+  else:
+    svx, svy = _sensed(vel[me, 0], vel[me, 1])
+    pos[me, 0] = own_x + svx / c.player_decay
+    pos[me, 1] = own_y + svy / c.player_decay
+
+
+@kernel
 def _felt_collision(own_x, own_y, own_vx, own_vy, kicked, me, conf, c, pos, vel):
   """The framework's collision test after sense_body (`updateAgentAndBallAfterSense`): the
   agent's own velocity, as sense_body reports it, against what its last command predicted.
-  Stopped, or turned back and cut below a quarter, with the ball near: the ball hit it, and
-  is put 0.2 m from it with its velocity times −0.1 (`updateBallForCollision`)."""
+  Stopped, or turned back and cut below a quarter, with the ball near: the ball or a player
+  hit it.  Returns (hit, x, y), (x, y) where its last command would have put it.  If the
+  ball hit it, the ball is put 0.2 m from there with its velocity times −0.1
+  (`updateBallForCollision`)."""
   # The framework knows its velocity only as sense_body reports it, the speed to 0.01.
   pvx, pvy = _sensed(own_vx, own_vy)
   px, py = own_x, own_y
@@ -227,16 +254,17 @@ def _felt_collision(own_x, own_y, own_vx, own_vy, kicked, me, conf, c, pos, vel)
       and ((pvy > 0.0) != (nvy > 0.0) or abs(pvy) < 0.08)
       and felt < 0.25 * predicted)
   if not hit:
-    return
+    return False, px, py
   for j in range(1, pos.shape[0]):
     if j != me and conf[j] >= c.known_confidence and (
         (pos[j, 0] - own_x) ** 2 + (pos[j, 1] - own_y) ** 2 <= d * d):
-      return                          # a player nearer than the ball: it hit the player
+      return True, px, py             # a player nearer than the ball: it hit the player
   if d == 0.0:
-    return
+    return True, px, py
   pos[0, 0], pos[0, 1] = px + dx * 0.2 / d, py + dy * 0.2 / d
   vel[0, 0] *= -0.1
   vel[0, 1] *= -0.1
+  return True, px, py
 
 
 @kernel

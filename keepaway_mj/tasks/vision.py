@@ -120,7 +120,7 @@ def _timed_see(cycle, sees, late, pos, vel, heading, neck, prev_pos, prev_vel, p
                prev_neck, position, velocity, facing, last_seen, visible, see):
   """One cycle of sees in one call: `_see_kernel` of this cycle's state for the agents whose
   see came in time, of last cycle's (`prev_*`, then overwritten with this cycle's) for those
-  whose see came after their think; then every agent's own slot, exact."""
+  whose see came after their think; then every agent's own slot (`_own_slot`)."""
   n = sees.shape[0]
   now, then = np.zeros(n, np.bool_), np.zeros(n, np.bool_)
   for i in range(n):
@@ -131,16 +131,31 @@ def _timed_see(cycle, sees, late, pos, vel, heading, neck, prev_pos, prev_vel, p
   if then.any():
     _see_kernel(cycle - 1, then, prev_pos, prev_vel, prev_heading, prev_neck, position,
                 velocity, facing, last_seen, visible, see)
+  _own_slot(cycle, now, then, pos, vel, heading, prev_pos, position, velocity, facing,
+            last_seen, visible)
   prev_pos[:] = pos
   prev_vel[:] = vel
   prev_heading[:] = heading
   prev_neck[:] = neck
-  for i in range(n):
-    position[i, i + 1] = pos[i + 1]
+
+
+@kernel
+def _own_slot(cycle, now, then, pos, vel, heading, prev_pos, position, velocity, facing,
+              last_seen, visible):
+  """Each agent's own slot: its velocity and body direction exact (sense_body, every cycle);
+  its position only where a see places it (the server's players localise themselves from the
+  flags they see, a few cm off, here exact), with that see's age, `visible` only in the cycle
+  the see arrives; between sees the position stays where the last see put it."""
+  for i in range(now.shape[0]):
     velocity[i, i + 1] = vel[i + 1]
     facing[i, i + 1] = heading[i]
-    last_seen[i, i + 1] = cycle
-    visible[i, i + 1] = True
+    if now[i]:
+      position[i, i + 1] = pos[i + 1]
+      last_seen[i, i + 1] = cycle
+    elif then[i]:
+      position[i, i + 1] = prev_pos[i + 1]
+      last_seen[i, i + 1] = cycle - 1
+    visible[i, i + 1] = now[i] or then[i]
 
 
 def see_schedule(phases_ms: np.ndarray) -> np.ndarray:

@@ -9,13 +9,14 @@ framework's belief where the framework does not know the state.
 import numpy as np
 import pytest
 
-from conftest import KICK, command, idle, place
+from conftest import DASH, KICK, command, idle, place
 from keepaway_mj import constants, tasks
-from keepaway_mj.skills import worldmodel
+from keepaway_mj.skills import communication, worldmodel
 
 C = constants.make(40.0)[0]
 FAR = [[-19.0, 19.0], [-14.0, 19.0], [14.0, 19.0], [19.0, 19.0]]
 KICKED = worldmodel.WorldModel(5).kicked.shape     # (players, what own_kick stores)
+NOTHING_HEARD = np.zeros((5, communication.SAID))
 
 
 def field(ball, ball_v, me_v=(0.0, 0.0)):
@@ -45,8 +46,8 @@ def update_without_ball(env, pos, vel, conf, kicked):
   obs_vel = np.repeat(truth_vel[None], players, 0)
   age = np.where(visible, 0.0, 1.0)
   facing = np.zeros((players, players + 1))
-  worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), age, kicked, env.task.keepers,
-                    False, C, pos, vel, facing, conf)
+  worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), age, kicked, NOTHING_HEARD,
+                    env.task.keepers, False, C, pos, vel, facing, conf)
 
 
 @pytest.mark.parametrize("ball,ball_v", [((1.2, 0.0), (-1.5, 0.0)),      # a pass into the body
@@ -111,7 +112,8 @@ def see_all(env, pos, vel, conf):
   obs_vel = np.repeat(truth_vel[None], players, 0)
   facing = np.zeros((players, players + 1))
   worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), np.zeros(visible.shape),
-                    np.zeros(KICKED), env.task.keepers, True, C, pos, vel, facing, conf)
+                    np.zeros(KICKED), NOTHING_HEARD, env.task.keepers, True, C, pos, vel, facing,
+                    conf)
 
 
 def test_a_seen_ball_an_opponent_can_kick_is_believed_at_rest():
@@ -156,8 +158,8 @@ def see_ball(env, pos, vel, conf, seen_vel, fullstate):
   obs_vel[:, 0] = seen_vel
   facing = np.zeros((players, players + 1))
   worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), np.zeros(visible.shape),
-                    np.zeros(KICKED), env.task.keepers, fullstate, C, pos, vel, facing,
-                    conf)
+                    np.zeros(KICKED), NOTHING_HEARD, env.task.keepers, fullstate, C, pos, vel,
+                    facing, conf)
   return vel[1, 0]          # keeper 2's belief: no one near the ball
 
 
@@ -202,8 +204,62 @@ def test_a_late_see_works_the_agents_kick_out_again_from_the_ball_it_shows():
   age = np.where(visible, 0.0, 1.0)
   age[0, 0] = 1.0
   facing = np.zeros((players, players + 1))
-  worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), age, kicked, env.task.keepers,
-                    False, C, pos, vel, facing, conf)
+  worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), age, kicked, NOTHING_HEARD,
+                    env.task.keepers, False, C, pos, vel, facing, conf)
   np.testing.assert_allclose(pos[0, 0], truth, atol=1e-9)
   stale = wrong[0, 0] + kicked[0, :2]                        # the kick as first believed
   assert np.hypot(*(stale - truth)) > 0.05
+
+
+def unseen_cycle(env, pos, vel, conf, kicked, last_seen_at):
+  """One cycle of beliefs in which no see comes: each agent's own slot keeps the position its
+  last see gave (`last_seen_at`, objects × 2), sense_body its exact velocity."""
+  players = env.task.players
+  truth_pos, truth_vel = env.physics.positions(), env.physics.velocities()
+  visible = np.zeros((players, players + 1), bool)
+  obs_pos = np.repeat(np.asarray(last_seen_at)[None], players, 0)
+  obs_vel = np.repeat(truth_vel[None], players, 0)
+  age = np.ones((players, players + 1))
+  facing = np.zeros((players, players + 1))
+  worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), age, kicked, NOTHING_HEARD,
+                    env.task.keepers, False, C, pos, vel, facing, conf)
+  return truth_pos
+
+
+def test_between_sees_the_agent_moves_itself_by_the_velocity_sense_body_reports():
+  """`updateAgentAndBallAfterSense` without a collision: last cycle's place plus the reported
+  velocity ÷ player_decay, which is the move the server made (a full dash from rest: 0.6 m)."""
+  env = field((5.0, 5.0), (0.0, 0.0))
+  pos, vel, conf = exact_beliefs(env)
+  start = env.physics.positions().copy()
+  kicked = np.zeros(KICKED)
+  worldmodel.own_kick(1, pos[0], 0.0, np.array([DASH, 1.0, 0.0, 0.0]), C, kicked[0])
+  env.step(command(env, 0, DASH, 1.0))
+  truth = unseen_cycle(env, pos, vel, conf, kicked, start)
+  np.testing.assert_allclose(truth[1], (0.6, 0.0), atol=1e-9)
+  np.testing.assert_allclose(pos[0, 1], truth[1], atol=1e-9)
+
+
+def test_a_collision_between_sees_leaves_the_agent_where_its_dash_would_have_put_it():
+  """Dashing into a still ball 0.7 m ahead: the server parts them and turns the agent's
+  velocity back (× −0.1); the framework feels it in sense_body's velocity and believes itself
+  where the dash would have put it, 0.6 m on (`pos` from `predictStateAfterCommand`), though
+  the server left it short of that, until its next see places it again."""
+  env = field((0.7, 0.0), (0.0, 0.0))
+  pos, vel, conf = exact_beliefs(env)
+  start = env.physics.positions().copy()
+  kicked = np.zeros(KICKED)
+  worldmodel.own_kick(1, pos[0], 0.0, np.array([DASH, 1.0, 0.0, 0.0]), C, kicked[0])
+  env.step(command(env, 0, DASH, 1.0))
+  truth = unseen_cycle(env, pos, vel, conf, kicked, start)
+  np.testing.assert_allclose(pos[0, 1], (0.6, 0.0), atol=1e-9)
+  assert truth[1, 0] < 0.6 - 0.05
+  # A see of this cycle (not fullstate) places it where it is.
+  players = env.task.players
+  visible = np.ones((players, players + 1), bool)
+  obs_pos = np.repeat(env.physics.positions()[None], players, 0)
+  obs_vel = np.repeat(env.physics.velocities()[None], players, 0)
+  facing = np.zeros((players, players + 1))
+  worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), np.zeros(visible.shape), kicked,
+                    NOTHING_HEARD, env.task.keepers, False, C, pos, vel, facing, conf)
+  np.testing.assert_allclose(pos[0, 1], env.physics.positions()[1], atol=1e-12)

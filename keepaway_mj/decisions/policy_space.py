@@ -22,7 +22,7 @@ from keepaway_mj.decisions.state_variables import count as state_variables_count
 from keepaway_mj.decisions.state_variables import by_distance, state_variables
 from keepaway_mj.kernels import kernel
 from keepaway_mj.skills import DECIDE, FIND_BALL, GETOPEN, GOTOBALL, HOLD, PASS
-from keepaway_mj.skills import fastest, worldmodel
+from keepaway_mj.skills import communication, fastest, worldmodel
 from keepaway_mj.skills.getopen import get_open_command
 from keepaway_mj.server import KICK, NONE
 from keepaway_mj.skills.gotoball import KEEPERS_FORWARD, go_to_ball, nearest_known_distance
@@ -165,7 +165,22 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, kicks, heading, neck
   each numba call costs about a microsecond.
   """
   chase = m.chase
-  for i in range(chase.shape[0]):
+  players = chase.shape[0]
+  # What each player said last cycle (nothing after a silent cycle), from its beliefs then;
+  # each hears one teammate of its side this cycle, in turn.
+  for i in range(players):
+    communication.say(i + 1, w.position[i], w.velocity[i], w.confidence[i], m.rows[i],
+                      w.kicked[i], m.clock[0] > 0 and m.hole[i] == 0,
+                      1.0 if i < keepers else -1.0, c, m.said[i])
+  heard = np.zeros((players, communication.SAID))
+  for i in range(players):
+    first, last = (0, keepers) if i < keepers else (keepers, players)
+    if last - first > 1:
+      k = (m.clock[0] + i) % (last - first - 1)
+      j = first + k if first + k < i else first + k + 1
+      heard[i] = m.said[j]
+  m.clock[0] += 1
+  for i in range(players):
     chase[i, 2] += 1.0          # cycles since each player's last interception search
     # sense_body's kick count: a kick sent last cycle that the server did not carry out (the
     # ball was out of reach) is not predicted, and the framework's ActHandler sends nothing
@@ -175,7 +190,7 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, kicks, heading, neck
     m.hole[i] = 1 if m.command[i] == KICK and not performed else 0
     if m.hole[i]:
       w.kicked[i, :] = 0.0
-  worldmodel.update(visible, obs_pos, obs_vel, obs_heading, age, w.kicked, keepers,
+  worldmodel.update(visible, obs_pos, obs_vel, obs_heading, age, w.kicked, heard, keepers,
                     m.fullstate[0] != 0, c, w.position, w.velocity, w.heading, w.confidence)
   deciding = 0
   for i in range(heading.shape[0]):
@@ -274,7 +289,8 @@ def _memory_dtype(keepers: int, takers: int) -> np.dtype:
       ("fullstate", np.int64, (1,)),
       ("command", np.int64, (players,)), ("power", np.float64, (players,)),
       ("direction", np.float64, (players,)), ("neck", np.float64, (players,)),
-      ("kicks_seen", np.float64, (players,)), ("hole", np.int64, (players,))])
+      ("kicks_seen", np.float64, (players,)), ("hole", np.int64, (players,)),
+      ("said", np.float64, (players, communication.SAID)), ("clock", np.int64, (1,))])
 
 
 class Decision(NamedTuple):
@@ -342,7 +358,7 @@ class Team:
     """Forgets any pass under way and every belief, for a new episode."""
     self.pass_rank[:] = -1
     m = self.memory[0]
-    m["kicks_seen"], m["hole"], m["command"] = 0.0, 0, 0
+    m["kicks_seen"], m["hole"], m["command"], m["said"], m["clock"] = 0.0, 0, 0, 0.0, 0
     self._forget_chases()
     self.world.reset()
 

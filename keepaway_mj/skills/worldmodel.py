@@ -20,19 +20,22 @@ import numpy as np
 from keepaway_mj import server
 from keepaway_mj.kernels import kernel
 from keepaway_mj.server import DASH, KICK, TURN
+from keepaway_mj.skills import communication
 from keepaway_mj.skills.kicking import kick_gain
 from keepaway_mj.skills.motion import drift
 
 
 @kernel
-def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, fullstate, c, pos, vel,
-           facing, conf):
+def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, heard, keepers, fullstate, c, pos,
+           vel, facing, conf):
   """Advances every agent's beliefs (agents, objects, ...) by one cycle, in place.
 
   Args:
     visible, obs_pos, obs_vel, obs_heading, age: the observation's arrays (other players'
       body directions are kept as last seen, with no prediction).
     kicked: (agents, 8) each agent's own command of last cycle, as `own_kick` stores it.
+    heard: (agents, `communication.SAID`) what each heard a teammate say of the ball last
+      cycle (`communication.say`), taken after the sees; not with fullstate.
     keepers: how many agents are keepers (they come first); the rest are takers.
     fullstate: the observations are the exact state every cycle (vision "full"), taken as
       they come, as the framework takes a fullstate message.
@@ -118,6 +121,10 @@ def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, keepers, fullsta
     if visible[i, 0] and not late_ball:
       _see_ball(obs_pos[i, 0], obs_vel[i, 0], pos[i, me, 0], pos[i, me, 1], first, last, conf[i],
                 c, pos[i], vel[i])
+    # Then what a teammate said (`WorldModel::updateAll` hears last), believed as if seen
+    # a cycle or more ago (`getTimeFromConfidence`).
+    if communication.hear(heard[i], me, age[i, 0], c, pos[i], vel[i]):
+      conf[i, 0] = max(conf[i, 0], 1.0 - (1.0 + heard[i, 5]) / c.confidence_cycles)
 
 
 @kernel

@@ -142,13 +142,15 @@ def test_supersuits_vector_wrappers_take_it():
   assert played > 0 and np.isfinite(obs).all()
   for vision in ("full", "limited", "quantised"):
     norm = ss.normalize_obs_v0(KeepersParallelEnv(vision=vision))   # finite bounds: it scales them
-    obs, _ = norm.reset(seed=0)
-    steps = 0
-    while norm.agents:          # every observation of an episode, the clipped ones too
-      assert all(0.0 <= o.min() and o.max() <= 1.0 for o in obs.values())
-      obs, *_ = norm.step(dict.fromkeys(norm.agents, 1))
-      steps += 1
-    assert steps > 1 and all(0.0 <= o.min() and o.max() <= 1.0 for o in obs.values())
+    steps, seed = 0, 0
+    while steps < 5:            # whole episodes, every observation, the clipped ones too
+      obs, _ = norm.reset(seed=seed)
+      while norm.agents:
+        assert all(0.0 <= o.min() and o.max() <= 1.0 for o in obs.values()), vision
+        obs, *_ = norm.step(dict.fromkeys(norm.agents, 1))
+        steps += 1
+      assert all(0.0 <= o.min() and o.max() <= 1.0 for o in obs.values()), vision
+      seed += 1
 
 
 def test_the_example_learns_the_very_run_of_learn_with_the_same_seed(tmp_path):

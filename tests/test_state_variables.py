@@ -81,11 +81,12 @@ def test_with_full_vision_a_forwards_variables_are_the_coachs():
 def test_with_imperfect_vision_they_are_only_estimates(task, bound):
   env = tasks.load(task, seed=2)
   check = CoachCheck()
-  Runner(env, Team(3, 2, 20.0, Recording()), [check]).run(5)
+  Runner(env, Team(3, 2, 20.0, Recording()), [check]).run(30)
   # Distances (the first nine variables) are quantised and extrapolated, but close (seed 2,
-  # the largest of the nine per decision: quantised median 0.63 m; in the 90° cone 1.61 m,
-  # the takers long unseen and moved by the framework's dead reckoning, 0.25–0.5 m a cycle
-  # along x; 0.81 m before 0.5.0 let them coast to a stop).
+  # 30 episodes, the largest of the nine per decision: quantised median 0.80 m; in the 90°
+  # cone 1.49 m, the takers long unseen and moved by the framework's dead reckoning, 0.25–0.5 m
+  # a cycle along x).  Over 5 episodes the cone's median swung from 1.61 m (0.5.0) to 4.62 m
+  # (0.6.0), where over 30 it is 1.36–1.49 m for seeds 2–4.
   errors = np.array([np.abs(m[:9] - t[:9]).max() for m, t in check.pairs])
   assert errors.max() > 0.05
   assert np.median(errors) < bound

@@ -15,7 +15,7 @@ from keepaway_mj.views import frames
 
 
 class KeepawayEnv(gymnasium.Env):
-  """Keepaway at the paper's decision level: `gymnasium.make("keepaway_mj/Keepaway-v3")`.
+  """Keepaway at the paper's decision level: `gymnasium.make("keepaway_mj/Keepaway-v4")`.
 
   ## Description
 
@@ -23,7 +23,7 @@ class KeepawayEnv(gymnasium.Env):
   (Stone, Sutton & Singh 2001). Each `step` is one decision of the keeper with the ball (the
   paper's decision step): hold it or pass it. The framework's skills play everyone else, and
   that keeper's moves, until the next decision step of any keeper or the episode's end.
-  `import keepaway_mj` registers the id; `gymnasium.make("keepaway_mj:keepaway_mj/Keepaway-v3")`
+  `import keepaway_mj` registers the id; `gymnasium.make("keepaway_mj:keepaway_mj/Keepaway-v4")`
   works without the import.
 
   ## Action space
@@ -88,6 +88,10 @@ class KeepawayEnv(gymnasium.Env):
 
   ## Version history
 
+  - v4 (keepaway-mj 0.6.0): the framework's players' own place between sees (dead-reckoned,
+    wrong after a collision until the next see) and their word of the ball (a pass heard by
+    teammates a cycle later): the same spaces; with quantised or limited vision the play
+    differs (see CHANGELOG.md, 0.6.0), with full vision it is unchanged.
   - v3 (keepaway-mj 0.5.0): the server's see timing (half the keepers' sees reach them a
     cycle late, as the framework's keepers get them) and the framework's world model in its
     order, with its dead reckoning of opponents and its felt collision: the same spaces; with

@@ -35,7 +35,9 @@ time_limit (s; inf by default, as the paper's episodes), render_mode (None or
 "rgb_array": the overhead camera, needs MUJOCO_GL=egl or osmesa), takers_strategy (a
 name in `keepaway_mj.skills.taker.TAKERS`).
 
-Version history: v3 (keepaway-mj 0.5.0), the server's see timing and the framework's world
+Version history: v4 (keepaway-mj 0.6.0), the framework's players' own place between sees and
+their word of the ball (docs/envs/pettingzoo.md); v3 (keepaway-mj 0.5.0), the server's see
+timing and the framework's world
 model in its order (docs/envs/pettingzoo.md); v2 (keepaway-mj 0.4.0), a pass under way follows the teammate ranked k-th
 each cycle, as the framework's; v1 (keepaway-mj 0.3.0), the server's noise, collisions and see velocities and
 the framework's world model and skills where they differed (docs/envs/pettingzoo.md); v0, the first.
@@ -57,7 +59,7 @@ from keepaway_mj.views import frames
 class KeepersParallelEnv(ParallelEnv):
   """The keepers of the keepaway task as PettingZoo agents at their decision steps."""
 
-  metadata = {"name": "keepaway_keepers_v3", "render_modes": ["rgb_array"],
+  metadata = {"name": "keepaway_keepers_v4", "render_modes": ["rgb_array"],
               "render_fps": frames.FPS}
 
   def __init__(self, keepers: int = Game.keepers, takers: int = Game.takers,

@@ -3,9 +3,10 @@
 After the framework's world model, in its order (`WorldModel::updateAll`): a see that
 reached the agent after last cycle's think (the state of last cycle) first; then this
 cycle's sense_body, which dead-reckons the ball (the agent's own kick of last cycle, or its
-free path) and the other players one cycle, and tells the agent's own exact state; then a
-see of this cycle.  A seen object is believed where it was seen (a seen ball's velocity
-averaged with the belief when they agree).  A ball an opponent can kick is believed at rest
+free path) and the other players one cycle, and tells the agent's own velocity, by which it
+moves itself (`_own_position`: a see places it anew); then a see of this cycle; then what a
+teammate said of the ball last cycle (`communication.hear`).  A seen object is believed where
+it was seen (a seen ball's velocity averaged with the belief when they agree).  A ball an opponent can kick is believed at rest
 (the framework's "opp has it": its next kick is unknown, so its free path says nothing).
 The agent feels a collision with the ball in its own velocity, as sense_body reports it
 (`_felt_collision`).  Confidence is 1 − age/confidence_cycles (age in cycles since last

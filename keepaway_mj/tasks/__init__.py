@@ -61,7 +61,7 @@ ball, then every player.
 |---|---|---|
 | `position`, `velocity` | players × objects × 2 | the last perception of each object (m, m/cycle) |
 | `heading` | players × objects | its last perceived body direction (rad; 0 for the ball) |
-| `visible` | players × objects | seen this cycle |
+| `visible` | players × objects | seen this cycle (its own slot: a see came this cycle) |
 | `age` | players × objects | cycles since last seen (`inf` before the first sighting) |
 | `self_position`, `self_velocity`, `self_heading`, `self_neck` | per player | the player's own state (sense_body, every cycle) |
 | `self_kicks` | per player | its kicks the server carried out this episode (sense_body's count: a kick of a ball out of reach does not count) |
@@ -117,6 +117,9 @@ range, raises `ValueError` naming it.
   takers' none), as the framework's players got them in our harness; and the observation
   gains `self_kicks`, sense_body's count of the kicks the server carried out (see
   CHANGELOG.md, 0.5.0).
+- 0.6.0: with quantised or limited vision, each player's own slot of `position` (and its
+  `visible`, `age`) is where its last see placed it, not where it is now: the server's
+  players localise themselves from each see's flags (`self_position` stays exact).
 """
 
 from keepaway_mj.tasks.keepaway import DEFAULTS, TASKS, Environment, Keepaway, load, no_op

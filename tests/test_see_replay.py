@@ -37,8 +37,8 @@ def _median(result, stream, side, quantity):
 
 
 def test_the_server_sees_put_the_ball_and_players_where_they_were(replayed):
-  # Extract: keepers' ball 0.209 m median, 1.127 m 90% (half their sees come a cycle late,
-  # so a pass is believed still for up to two cycles); takers' 0.165, 0.496; the keepers'
+  # Extract: keepers' ball 0.209 m median, 1.013 m 90% (half their sees come a cycle late,
+  # so a pass is believed still until a teammate's word or a see shows it); takers' 0.165, 0.496; the keepers'
   # teammates 0.400 m and opponents 0.446 m (players move unseen between sees, opponents by
   # the framework's heuristic).
   median, p90 = _median(replayed, "server", "keeper", "ball")
@@ -79,7 +79,7 @@ def test_a_wrong_parse_shows(data):
                                          ("keeper GoToBall", 0.89), ("keeper PassBall", 0.95),
                                          ("taker GoToBall", 0.95)])
 def test_our_commands_on_the_server_sees(replayed, skill, floor):
-  # Extract: 97.9%, 94.3%, 93.2%, 98.2%, 97.5% (under fullstate the replay gives 99.7–100%:
+  # Extract: 98.1%, 94.8%, 92.0%, 98.2%, 97.6% (under fullstate the replay gives 99.7–100%:
   # here each side's beliefs are its own).
   cycles, share = replayed["server"]["agreement"][skill]
   assert cycles >= 100 and share >= floor, (skill, cycles, share)
@@ -87,8 +87,8 @@ def test_our_commands_on_the_server_sees(replayed, skill, floor):
 
 def test_the_late_sees_are_why_the_keepers_agree(data, replayed):
   # The sees that reached a keeper after its think, used a cycle later as the framework
-  # does: keeper GoToBall agrees 93.2% and PassBall 98.2% (extract); with every see taken
-  # in its own cycle, 88.6% and 92.2%.
+  # does: keeper GoToBall agrees 92.0% and PassBall 98.2% (extract, 0.6.0); with every see
+  # taken in its own cycle, 88.6% and 92.2% (0.5.0).
   on_time = see_replay.replay(dict(data, see_late=np.zeros_like(data["see_late"])))
   assert data["see_late"][:, :3].mean() > 0.1 and not data["see_late"][:, 3:].any()
   for skill in ("keeper GoToBall", "keeper PassBall"):

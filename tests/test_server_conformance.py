@@ -40,10 +40,10 @@ def overlap(row) -> bool:
 
 
 def test_always_hold_is_near_the_servers(quantised):
-  # Not within its interval since 0.5.0: with quantised vision ours plays Always Hold 4–9%
-  # shorter than the server (2.86 ± 0.04 s over 2,000 episodes; the server's runs of 200–1,000
-  # episodes gave 2.90–3.06 s, and 3.13 s in a CI run of 300); issue 22 tracks it.  This bound
-  # catches a game that drifts further from the server's.
+  # Within or just outside the server's interval, run to run: with quantised vision ours plays
+  # Always Hold in 2.84 ± 0.04 s over 2,000 episodes (0.6.0), the server's runs of 200–1,000
+  # episodes in 2.88–3.06 s, and 3.13 s in a CI run of 300, so ours is 1–9% shorter; issue 22
+  # tracks it.  This bound catches a game that drifts further from the server's.
   _, result = quantised
   row = result["rows"]["hold"]
   assert row["ours"]["episodes"] == OURS_EPISODES and row["server"]["episodes"] == EPISODES
@@ -51,8 +51,8 @@ def test_always_hold_is_near_the_servers(quantised):
 
 
 def test_random_is_near_the_servers(quantised):
-  # Not within its interval: with quantised vision ours plays Random 3–7% shorter than the
-  # server (5.18 ± 0.08 s over 2,000 episodes against 5.36–5.43 s; README); issue 22 tracks
+  # Not within its interval: with quantised vision ours plays Random 3–6% shorter than the
+  # server (5.18 ± 0.08 s over 2,000 episodes against 5.36–5.51 s; README); issue 22 tracks
   # it.  This bound catches a game that drifts further from the server's.
   _, result = quantised
   assert abs(result["rows"]["random"]["ours_over_server"] - 1) < 0.15, result["rows"]["random"]

@@ -20,7 +20,8 @@ first, then players (object i + 1 is agent i):
                                   episode (sense_body's kick count: a kick of a ball
                                   out of reach does not count)
 
-An agent's own slot always holds its exact state.  Velocities are the server's
+An agent's own slot holds its exact velocity and body direction, and its position where its
+last see placed it (`_own_slot`; with full vision, every cycle).  Velocities are the server's
 stored ones, after the decay; a see reports them as the server's see does: relative to
 the seer, the distance change as d_q·round(v_r/d, 0.02) and the direction change rounded
 to 0.1°/cycle, turned back along the seen direction and added to the seer's own velocity,

@@ -307,7 +307,10 @@ def kill_when_checkpointed(engine, folder):
 
 def lost_worker_run(tmp_path, engine_name):
   """One longer run whose worker is killed after its first checkpoint, and a reference run."""
-  config = learning.LearnConfig(hours=0.4, seed=11, checkpoint_minutes=0.002)
+  # The driver learns the worker's pid at its first poll (up to 0.5 s in): the run must last
+  # well beyond that, or the kill can land on an idle worker after the job is done (0.4 h,
+  # about a second on an idle machine, once did).
+  config = learning.LearnConfig(hours=1.5, seed=11, checkpoint_minutes=0.002)
   job = jobs.LearnJob("run", config, greedy_episodes=5)
   engine = engines.ENGINES[engine_name](tmp_path / "sweep", 1)
   killer = kill_when_checkpointed(engine, tmp_path / "sweep" / "run")
@@ -320,7 +323,7 @@ def lost_worker_run(tmp_path, engine_name):
   assert (tmp_path / "sweep/run/curve.csv").read_bytes() == \
       (tmp_path / "reference/curve.csv").read_bytes()
   assert (tmp_path / "sweep/run/greedy/summary.json").exists()
-  assert hours.n == pytest.approx(0.4)
+  assert hours.n == pytest.approx(config.hours)
 
 
 def test_a_local_worker_lost_mid_run_is_retried_from_its_checkpoint(tmp_path):

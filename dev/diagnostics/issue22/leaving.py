@@ -1,5 +1,5 @@
 """How the ball leaves the holder, server log against ours: speed, aim at the best-aimed
-teammate, and what follows (mate, self, taker, end).  python leaving.py DIR VISION N"""
+teammate, and what follows (mate, self, taker, end).  POLICY=hand-2005 python leaving.py DIR VISION N"""
 import os, sys, collections
 import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', 'scripts'))
@@ -50,4 +50,4 @@ def report(rows, label):
   print('   slow leavings', slow.sum(), {k: round(float(np.mean(who[slow] == k)), 3) for k in ('mate', 'self', 'taker', 'end')})
 
 report(events(sr.read_game_log(D + '/keepaway.rcg', D + '/keepaway.kwy', n)), 'server')
-report(events(gap_stats.ours('hand-2005', vision, n, 0)), 'ours  ')
+report(events(gap_stats.ours(os.environ.get('POLICY', 'hand-2005'), vision, n, 0)), 'ours  ')

@@ -39,7 +39,7 @@ def stats(data, label):
   tot = sum(out.values()); la = sum(after.values())
   print(label, 'episodes', len(set(ep.tolist())), 'possessions', tot, {k: round(v / tot, 4) for k, v in sorted(out.items())},
         'leave mean %.2f' % np.mean(leave), 'after leaving', {k: round(v / la, 4) for k, v in sorted(after.items())})
-  print('   hazard', ' '.join('%d:%.3f' % (s, haz[s] / atrisk[s]) for s in range(1, 13)))
+  print('   hazard', ' '.join('%d:%.3f' % (s, haz[s] / max(atrisk[s], 1)) for s in range(1, 13)))
 srv = drop_reset(sr.read_game_log(D + '/keepaway.rcg', D + '/keepaway.kwy', n))
 stats(srv, 'server')
 ours = gap_stats.ours(os.environ.get('POLICY', 'hand-2005'), vision, n, 0)

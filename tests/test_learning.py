@@ -316,4 +316,5 @@ def test_compile_time_is_reported_apart_from_play(tmp_path, monkeypatch):
   cycles = round(result["sim_hours"] * curve.CYCLES_PER_HOUR)
   assert result["cycles_per_s"] == pytest.approx(cycles / (result["wall_s"] - result["compile_s"]),
                                                  rel=0.05)
-  assert result["real_time_factor"] == round(result["cycles_per_s"] / 10)
+  # Both are rounded from the unrounded speed: 25,194.6 cycles/s is 25,195 and 2,519.
+  assert result["real_time_factor"] == pytest.approx(result["cycles_per_s"] / 10, abs=0.51)

@@ -1,5 +1,7 @@
 """Random (or another policy), quantised: the keepers (WHO=keepers) or takers (WHO=takers) idle in the
 episode's first IDLE cycles; how much the start's timing moves the episode.  WHO=keepers IDLE=1 python start_idle.py random 2000 0,1"""
+import os, sys
+import numpy as np
 from keepaway_mj import seeding, tasks
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policy_space import Team

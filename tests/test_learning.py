@@ -314,7 +314,9 @@ def test_compile_time_is_reported_apart_from_play(tmp_path, monkeypatch):
   result = learning.run(learning.LearnConfig(hours=0.02, seed=1), tmp_path)
   assert result["compile_s"] >= 2.0
   cycles = round(result["sim_hours"] * curve.CYCLES_PER_HOUR)
-  assert result["cycles_per_s"] == pytest.approx(cycles / (result["wall_s"] - result["compile_s"]),
-                                                 rel=0.05)
+  # wall_s and compile_s are kept to 0.01 s, and the play here lasts only some 0.03 s: the
+  # speed must lie within what their rounding allows (with compile time in, it would be ~360).
+  play = result["wall_s"] - result["compile_s"]
+  assert cycles / (play + 0.011) <= result["cycles_per_s"] <= cycles / max(play - 0.011, 1e-3)
   # Both are rounded from the unrounded speed: 25,194.6 cycles/s is 25,195 and 2,519.
   assert result["real_time_factor"] == pytest.approx(result["cycles_per_s"] / 10, abs=0.51)

@@ -226,16 +226,23 @@ def unseen_cycle(env, pos, vel, conf, kicked, last_seen_at):
   return truth_pos
 
 
-def test_between_sees_the_agent_moves_itself_by_the_velocity_sense_body_reports():
-  """`updateAgentAndBallAfterSense` without a collision: last cycle's place plus the reported
-  velocity ÷ player_decay, which is the move the server made (a full dash from rest: 0.6 m)."""
-  env = field((5.0, 5.0), (0.0, 0.0))
+def full_dash_unseen(env):
+  """Agent 0, its beliefs exact, dashes at full power from rest; the next cycle brings no see.
+  Returns its beliefs (pos, vel, conf) after that cycle, its own-command record and the true
+  positions."""
   pos, vel, conf = exact_beliefs(env)
   start = env.physics.positions().copy()
   kicked = np.zeros(KICKED)
   worldmodel.own_kick(1, pos[0], 0.0, np.array([DASH, 1.0, 0.0, 0.0]), C, kicked[0])
   env.step(command(env, 0, DASH, 1.0))
-  truth = unseen_cycle(env, pos, vel, conf, kicked, start)
+  return pos, vel, conf, kicked, unseen_cycle(env, pos, vel, conf, kicked, start)
+
+
+def test_between_sees_the_agent_moves_itself_by_the_velocity_sense_body_reports():
+  """`updateAgentAndBallAfterSense` without a collision: last cycle's place plus the reported
+  velocity ÷ player_decay, which is the move the server made (a full dash from rest: 0.6 m)."""
+  env = field((5.0, 5.0), (0.0, 0.0))
+  pos, vel, conf, kicked, truth = full_dash_unseen(env)
   np.testing.assert_allclose(truth[1], (0.6, 0.0), atol=1e-9)
   np.testing.assert_allclose(pos[0, 1], truth[1], atol=1e-9)
 
@@ -246,12 +253,7 @@ def test_a_collision_between_sees_leaves_the_agent_where_its_dash_would_have_put
   where the dash would have put it, 0.6 m on (`pos` from `predictStateAfterCommand`), though
   the server left it short of that, until its next see places it again."""
   env = field((0.7, 0.0), (0.0, 0.0))
-  pos, vel, conf = exact_beliefs(env)
-  start = env.physics.positions().copy()
-  kicked = np.zeros(KICKED)
-  worldmodel.own_kick(1, pos[0], 0.0, np.array([DASH, 1.0, 0.0, 0.0]), C, kicked[0])
-  env.step(command(env, 0, DASH, 1.0))
-  truth = unseen_cycle(env, pos, vel, conf, kicked, start)
+  pos, vel, conf, kicked, truth = full_dash_unseen(env)
   np.testing.assert_allclose(pos[0, 1], (0.6, 0.0), atol=1e-9)
   assert truth[1, 0] < 0.6 - 0.05
   # A see of this cycle (not fullstate) places it where it is.

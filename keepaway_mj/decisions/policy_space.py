@@ -167,18 +167,20 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, kicks, heading, neck
   chase = m.chase
   players = chase.shape[0]
   # What each player said last cycle (nothing after a silent cycle), from its beliefs then;
-  # each hears one teammate of its side this cycle, in turn.
-  for i in range(players):
-    communication.say(i + 1, w.position[i], w.velocity[i], w.confidence[i], m.rows[i],
-                      w.kicked[i], m.clock[0] > 0 and m.hole[i] == 0,
-                      1.0 if i < keepers else -1.0, c, m.said[i])
+  # each hears one teammate of its side this cycle, in turn.  Under fullstate nobody
+  # listens (`worldmodel.update` takes the fullstate message alone), so nothing is said.
   heard = np.zeros((players, communication.SAID))
-  for i in range(players):
-    first, last = (0, keepers) if i < keepers else (keepers, players)
-    if last - first > 1:
-      k = (m.clock[0] + i) % (last - first - 1)
-      j = first + k if first + k < i else first + k + 1
-      heard[i] = m.said[j]
+  if m.fullstate[0] == 0:
+    for i in range(players):
+      communication.say(i + 1, w.position[i], w.velocity[i], w.confidence[i], m.rows[i],
+                        w.kicked[i], m.clock[0] > 0 and m.hole[i] == 0,
+                        1.0 if i < keepers else -1.0, c, m.said[i])
+    for i in range(players):
+      first, last = (0, keepers) if i < keepers else (keepers, players)
+      if last - first > 1:
+        k = (m.clock[0] + i) % (last - first - 1)
+        j = first + k if first + k < i else first + k + 1
+        heard[i] = m.said[j]
   m.clock[0] += 1
   for i in range(players):
     chase[i, 2] += 1.0          # cycles since each player's last interception search

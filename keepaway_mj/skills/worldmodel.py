@@ -6,8 +6,9 @@ cycle's sense_body, which dead-reckons the ball (the agent's own kick of last cy
 free path) and the other players one cycle, and tells the agent's own velocity, by which it
 moves itself (`_own_position`: a see places it anew); then a see of this cycle; then what a
 teammate said of the ball last cycle (`communication.hear`).  A seen object is believed where
-it was seen (a seen ball's velocity averaged with the belief when they agree).  A ball an opponent can kick is believed at rest
-(the framework's "opp has it": its next kick is unknown, so its free path says nothing).
+it was seen (a seen ball's velocity averaged with the belief when they agree).  A ball an
+opponent can kick is believed at rest (the framework's "opp has it": its next kick is
+unknown, so its free path says nothing).
 The agent feels a collision with the ball in its own velocity, as sense_body reports it
 (`_felt_collision`).  Confidence is 1 − age/confidence_cycles (age in cycles since last
 seen).  With full vision everything is seen every cycle, so the beliefs are the exact

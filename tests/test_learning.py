@@ -208,8 +208,11 @@ def test_a_corrupt_checkpoint_is_a_clear_error(small_run, tmp_path, damage):
     greedy.evaluate(tmp_path, 1, 0)
 
 
-def test_resuming_gives_the_identical_curve(tmp_path):
-  config = learning.LearnConfig(hours=0.1, seed=5)
+# Quantised vision carries the players' last words, own beliefs and the old field's late see
+# into the next episode, so a resume needs the checkpoint's team and vision state too.
+@pytest.mark.parametrize("vision", ["full", "quantised"])
+def test_resuming_gives_the_identical_curve(tmp_path, vision):
+  config = learning.LearnConfig(hours=0.1, seed=5, vision=vision)
   learning.run(config, tmp_path / "b")
   with pytest.raises(KeyboardInterrupt):
     learning.run(config, tmp_path / "a", interrupt_after=37, checkpoint_every_episodes=10)

@@ -140,9 +140,10 @@ def test_a_policy_returning_a_bad_action_is_reported():
     raise AssertionError("a bad action must raise")
 
 
-def _kick_out_of_reach(counted: bool):
-  """Keeper 1 sent a kick last cycle; sense_body now counts it or not.  Returns keeper 1's
-  action this cycle and its believed own kick of last cycle as the world model used it."""
+def _kick_out_of_reach(counted: bool, collided: bool = False):
+  """Keeper 1 sent a kick last cycle; sense_body now counts it or not, and shows it stopped
+  where it believed itself moving, the ball beside it (a collision it feels) or not.
+  Returns keeper 1's action this cycle and how its believed ball moved."""
   env = tasks.load(seed=3, noise=False, vision="quantised")
   first = env.reset()
   team = Team(3, 2, 20.0, AlwaysPass())
@@ -157,17 +158,72 @@ def _kick_out_of_reach(counted: bool):
   observation["visible"][:, 0] = False      # no see of the ball this cycle
   observation["age"] = observation["age"].copy()
   observation["age"][:, 0] = 1.0
+  if collided:                              # believed moving, sensed still, the ball 0.5 m off
+    w.velocity[0, 1] = (0.3, 0.0)
+    w.position[0, 0] = w.position[0, 1] + (0.5, 0.0)
+    w.velocity[0, 0] = 0.0
   before = w.position[0, 0].copy()
   team.plan(observation)
   return {k: float(v[0]) for k, v in team.send().items()}, w.position[0, 0] - before
 
 
-def test_a_kick_the_server_did_not_carry_out_is_followed_by_a_silent_cycle():
-  # The framework's ActHandler: "previous message not processed yet; don't send".  Its
-  # world model does not predict the kick either (performedCommands).
-  silent, moved = _kick_out_of_reach(counted=False)
-  assert silent == {"command": 0.0, "power": 0.0, "direction": 0.0, "neck": 0.0}
+def test_a_kick_the_server_did_not_carry_out_is_not_predicted_nor_silences_the_next_cycle():
+  # The framework's world model does not predict a kick sense_body did not count
+  # (performedCommands), and without a felt collision marks it processed, so its
+  # ActHandler sends the next command.
+  sent, moved = _kick_out_of_reach(counted=False)
+  assert sent["command"] != 0.0
   assert np.hypot(*moved) < 1e-9                          # the still ball stays still
   sent, moved = _kick_out_of_reach(counted=True)
   assert sent["command"] != 0.0                             # an ordinary cycle
   assert np.hypot(*moved) > 0.4                             # the counted kick is predicted
+
+
+def test_after_a_kick_not_carried_out_a_felt_collision_silences_the_next_cycle():
+  # "previous message not processed yet; don't send" (ActHandler::sendCommands): the
+  # collision branch of updateAgentAndBallAfterSense leaves the kick queued.
+  nothing = {"command": 0.0, "power": 0.0, "direction": 0.0, "neck": 0.0}
+  silent, _ = _kick_out_of_reach(counted=False, collided=True)
+  assert silent == nothing
+  sent, _ = _kick_out_of_reach(counted=True, collided=True)
+  assert sent != nothing                  # a counted kick: it sends (here a turn of the neck)
+
+
+# The framework's silent cycles, from the server's own logs (hand-coded (2005 rule), quantised
+# vision, 30 episodes of server/run.py --player-log, build 922b3eef376644bd): of 52 kicks the
+# server did not carry out (sense_body's kick count unchanged), 8 were followed by a cycle
+# without a command; the framework skips one only where its sense_body update felt a
+# collision.
+SERVER_SILENT_AFTER_FAILED_KICK = 8 / 52
+
+
+class FailedKicks(Recorder):
+  """Each kick the server did not carry out, and whether the player's next cycle was silent."""
+
+  def __init__(self):
+    self.followed_by_silence, self._failed, self._kicks = [], None, None
+
+  def on_cycle(self, runner):
+    m, kicks = runner.team.memory[0], runner.step.observation["self_kicks"]
+    if self._failed is not None:       # this cycle's command came after a failed kick
+      self.followed_by_silence += list(m["hole"][self._failed] == 1)
+    sent = m["command"] == KICK
+    before = np.zeros_like(kicks) if self._kicks is None else self._kicks
+    self._failed = np.flatnonzero(sent & (kicks == before))
+    self._kicks = kicks.copy()
+
+  def on_episode_end(self, runner, end):
+    self._failed, self._kicks = None, None
+
+
+def test_a_kick_the_server_did_not_carry_out_silences_the_next_cycle_only_after_a_collision():
+  env = tasks.load(seed=4, vision="quantised")
+  t = env.task
+  team = Team(t.keepers, t.takers, t.config["region"],
+              policies.make("hand-2005", t.keepers, t.takers, seed=4))
+  failed = FailedKicks()
+  Runner(env, team, [failed]).run(200)
+  silent = np.asarray(failed.followed_by_silence, float)
+  assert len(silent) >= 100
+  # Before, every such kick was followed by a silent cycle.
+  assert 0.0 < silent.mean() < 2 * SERVER_SILENT_AFTER_FAILED_KICK + 0.1, silent.mean()

@@ -7,6 +7,7 @@ import pytest
 
 from conftest import KICK, TURN, idle, place
 from keepaway_mj import tasks
+from keepaway_mj.play.runner import Recorder, Runner
 from keepaway_mj.tasks.vision import (FullVision, LimitedVision, QuantisedVision, quantise_distance,
                                       see_schedule)
 
@@ -16,13 +17,17 @@ def quantised(d):
 
 
 def first_see(positions, headings, velocities=None, necks=None, vision=LimitedVision):
-  """The observation from the see every agent gets at reset."""
+  """The observation of a see every agent gets as the episode starts (at reset only those whose
+  see clock falls on that cycle see)."""
   positions = np.asarray(positions, float)
   velocities = np.zeros_like(positions) if velocities is None else np.asarray(velocities, float)
   headings = np.asarray(headings, float)
   necks = np.zeros_like(headings) if necks is None else np.asarray(necks, float)
-  return vision(len(positions) - 1).reset(np.random.default_rng(0), positions, velocities,
-                                          headings, necks)
+  v = vision(len(positions) - 1)
+  obs = v.reset(np.random.default_rng(0), positions, velocities, headings, necks)
+  if not isinstance(v, LimitedVision):      # full vision: everyone sees every cycle
+    return obs
+  return v._see(0, np.ones(len(positions) - 1, bool), positions, velocities, headings, necks)
 
 
 def at(deg, r=8.0):
@@ -310,3 +315,87 @@ def test_sense_body_counts_only_the_kicks_the_server_carries_out():
   obs = env.step(kick).observation       # the ball is now out of keeper 1's reach too
   assert obs["self_kicks"][0] == 1 and np.hypot(*env.physics.positions()[0]) > 1.085
   np.testing.assert_array_equal(env.reset().observation["self_kicks"], np.zeros(5))
+
+
+# The server's Always Hold (quantised vision, build 922b3eef376644bd, 600 episodes of
+# server/run.py --policy hold --game-log, 2026-12-24): a keeper first has the ball kickable
+# 5.60 cycles after the referee's reset.  Giving every player a see at the reset, ours took
+# 4.68; with the reset's blind first cycle alone, 5.34.
+SERVER_FIRST_KICKABLE = 5.60
+
+
+def test_at_the_reset_only_players_whose_see_falls_on_its_boundary_see():
+  env = tasks.load(seed=3, vision="quantised")
+  blind = np.array([~env.reset().observation["visible"][:, 0] for _ in range(600)])
+  # Before any episode has ended: keepers see at the reset only when their see falls on the
+  # boundary (1 in 3; their mid-cycle sees come after the think), takers also when their
+  # mid-cycle see comes before it (2 in 3).  The others know nothing yet: the referee's
+  # message wiped their beliefs.
+  assert abs(blind[:, :3].mean() - 2 / 3) < 0.04 and abs(blind[:, 3:].mean() - 1 / 3) < 0.05
+
+
+class Trail(Recorder):
+  """The true ball and players after every cycle of the episode being played."""
+
+  def __init__(self):
+    self.positions = []
+
+  def on_cycle(self, runner):
+    self.positions.append(runner.env.physics.positions().copy())
+
+
+def hold_team(env, seed=3):
+  from keepaway_mj import seeding
+  from keepaway_mj.decisions import policies
+  from keepaway_mj.decisions.policy_space import Team
+  t = env.task
+  return Team(t.keepers, t.takers, t.config["region"],
+              policies.make("hold", t.keepers, t.takers, seed=seeding.derive(seed, "policy")))
+
+
+def test_a_see_sent_after_the_old_episodes_last_think_shows_the_old_field():
+  env = tasks.load(seed=3, vision="quantised")
+  runner, late_seen = Runner(env, hold_team(env)), 0
+  for _ in range(12):
+    trail = Trail()
+    runner.recorders, runner._on_cycle = [trail], [trail]
+    runner.run(1)
+    old, new = trail.positions[-2], None     # the state a cycle before the episode's end
+    obs = env.reset().observation
+    new = env.physics.positions()
+    for i in range(env.task.players):
+      if not obs["visible"][i, 0]:
+        continue
+      seen = obs["position"][i, 0]
+      if obs["age"][i, 0] == 1.0:          # the late see: the old field, the seer placed there
+        late_seen += 1
+        assert np.hypot(*(seen - old[0])) <= 0.06 * np.hypot(*(old[0] - old[i + 1])) + 0.1
+        np.testing.assert_allclose(obs["position"][i, i + 1], old[i + 1])
+      else:
+        assert obs["age"][i, 0] == 0.0
+        assert np.hypot(*(seen - new[0])) <= 0.06 * np.hypot(*(new[0] - new[i + 1])) + 0.1
+  assert late_seen >= 5
+
+
+class FirstKickable(Recorder):
+  """The cycle of each episode at which a keeper first has the ball within reach."""
+
+  def __init__(self):
+    self.cycles, self._done = [], False
+
+  def on_cycle(self, runner):
+    p = runner.env.physics.positions()
+    if not self._done and (np.hypot(*(p[1:4] - p[0]).T) < 1.085).any():
+      self.cycles.append(runner.task.cycle)
+      self._done = True
+
+  def on_episode_end(self, runner, end):
+    self._done = False
+
+
+def test_keepers_reach_the_ball_after_the_reset_as_late_as_the_servers():
+  env = tasks.load(seed=3, vision="quantised")
+  first = FirstKickable()
+  Runner(env, hold_team(env), [first]).run(500)
+  assert len(first.cycles) == 500
+  assert abs(np.mean(first.cycles) - SERVER_FIRST_KICKABLE) < 0.25, np.mean(first.cycles)

@@ -47,7 +47,7 @@ def update_without_ball(env, pos, vel, conf, kicked):
   age = np.where(visible, 0.0, 1.0)
   facing = np.zeros((players, players + 1))
   worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), age, kicked, NOTHING_HEARD,
-                    env.task.keepers, False, C, pos, vel, facing, conf)
+                    env.task.keepers, False, C, pos, vel, facing, conf, np.zeros(len(conf)))
 
 
 @pytest.mark.parametrize("ball,ball_v", [((1.2, 0.0), (-1.5, 0.0)),      # a pass into the body
@@ -113,7 +113,7 @@ def see_all(env, pos, vel, conf):
   facing = np.zeros((players, players + 1))
   worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), np.zeros(visible.shape),
                     np.zeros(KICKED), NOTHING_HEARD, env.task.keepers, True, C, pos, vel, facing,
-                    conf)
+                    conf, np.zeros(len(conf)))
 
 
 def test_a_seen_ball_an_opponent_can_kick_is_believed_at_rest():
@@ -159,7 +159,7 @@ def see_ball(env, pos, vel, conf, seen_vel, fullstate):
   facing = np.zeros((players, players + 1))
   worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), np.zeros(visible.shape),
                     np.zeros(KICKED), NOTHING_HEARD, env.task.keepers, fullstate, C, pos, vel,
-                    facing, conf)
+                    facing, conf, np.zeros(len(conf)))
   return vel[1, 0]          # keeper 2's belief: no one near the ball
 
 
@@ -205,7 +205,7 @@ def test_a_late_see_works_the_agents_kick_out_again_from_the_ball_it_shows():
   age[0, 0] = 1.0
   facing = np.zeros((players, players + 1))
   worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), age, kicked, NOTHING_HEARD,
-                    env.task.keepers, False, C, pos, vel, facing, conf)
+                    env.task.keepers, False, C, pos, vel, facing, conf, np.zeros(len(conf)))
   np.testing.assert_allclose(pos[0, 0], truth, atol=1e-9)
   stale = wrong[0, 0] + kicked[0, :2]                        # the kick as first believed
   assert np.hypot(*(stale - truth)) > 0.05
@@ -222,7 +222,7 @@ def unseen_cycle(env, pos, vel, conf, kicked, last_seen_at):
   age = np.ones((players, players + 1))
   facing = np.zeros((players, players + 1))
   worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), age, kicked, NOTHING_HEARD,
-                    env.task.keepers, False, C, pos, vel, facing, conf)
+                    env.task.keepers, False, C, pos, vel, facing, conf, np.zeros(len(conf)))
   return truth_pos
 
 
@@ -263,5 +263,6 @@ def test_a_collision_between_sees_leaves_the_agent_where_its_dash_would_have_put
   obs_vel = np.repeat(env.physics.velocities()[None], players, 0)
   facing = np.zeros((players, players + 1))
   worldmodel.update(visible, obs_pos, obs_vel, facing.copy(), np.zeros(visible.shape), kicked,
-                    NOTHING_HEARD, env.task.keepers, False, C, pos, vel, facing, conf)
+                    NOTHING_HEARD, env.task.keepers, False, C, pos, vel, facing, conf,
+                    np.zeros(len(conf)))
   np.testing.assert_allclose(pos[0, 1], env.physics.positions()[1], atol=1e-12)

@@ -51,9 +51,11 @@ class DecisionGame:
     return self.__dict__
 
   def reseed(self, seed: int) -> None:
-    """A fresh task with this seed, not just a fresh random stream: the coach carries the
-    players' headings over from the last episode, so only a new task repeats an episode."""
+    """A fresh task with this seed and a team that forgets everything, not just a fresh
+    random stream: the coach carries the players' headings over from the last episode, and
+    the players their own beliefs and last words, so only a fresh start repeats an episode."""
     self.env = self.game.task(seed)
+    self.team.forget()
     self.runner = Runner(self.env, self.team)
 
   def start(self):

@@ -152,6 +152,15 @@ def _opponent_within(pos, x, y, first, distance):
 
 
 @kernel
+def say_all(keepers, m, w, c):
+  """Fills `m.said`: what each player says of the ball with its last command (nothing after
+  a silent cycle), from its beliefs then."""
+  for i in range(m.said.shape[0]):
+    communication.say(i + 1, w.position[i], w.velocity[i], w.confidence[i], m.rows[i],
+                      w.kicked[i], m.hole[i] == 0, 1.0 if i < keepers else -1.0, c, m.said[i])
+
+
+@kernel
 def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, kicks, heading, neck, keepers,
                takers_strategy, m, w, c):
   """Every player's beliefs, command and skill for one cycle, each from its own observation.
@@ -166,15 +175,15 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, kicks, heading, neck
   """
   chase = m.chase
   players = chase.shape[0]
-  # What each player said last cycle (nothing after a silent cycle), from its beliefs then;
-  # each hears one teammate of its side this cycle, in turn.  Under fullstate nobody
-  # listens (`worldmodel.update` takes the fullstate message alone), so nothing is said.
+  # What each player said last cycle; each hears one teammate of its side this cycle, in
+  # turn.  In an episode's first cycle they hear what was said in the last cycle of the
+  # episode before (`Team.reset`): the referee's message comes first, then those words.
+  # Under fullstate nobody listens (`worldmodel.update` takes the fullstate message alone),
+  # so nothing is said.
   heard = np.zeros((players, communication.SAID))
   if m.fullstate[0] == 0:
-    for i in range(players):
-      communication.say(i + 1, w.position[i], w.velocity[i], w.confidence[i], m.rows[i],
-                        w.kicked[i], m.clock[0] > 0 and m.hole[i] == 0,
-                        1.0 if i < keepers else -1.0, c, m.said[i])
+    if m.clock[0] > 0:
+      say_all(keepers, m, w, c)
     for i in range(players):
       first, last = (0, keepers) if i < keepers else (keepers, players)
       if last - first > 1:
@@ -185,15 +194,22 @@ def team_cycle(visible, obs_pos, obs_vel, obs_heading, age, kicks, heading, neck
   for i in range(players):
     chase[i, 2] += 1.0          # cycles since each player's last interception search
     # sense_body's kick count: a kick sent last cycle that the server did not carry out (the
-    # ball was out of reach) is not predicted, and the framework's ActHandler sends nothing
-    # this cycle ("previous message not processed yet"), so this cycle is a hole.
+    # ball was out of reach) is not predicted.
     performed = kicks[i] > m.kicks_seen[i]
     m.kicks_seen[i] = kicks[i]
     m.hole[i] = 1 if m.command[i] == KICK and not performed else 0
     if m.hole[i]:
       w.kicked[i, :] = 0.0
   worldmodel.update(visible, obs_pos, obs_vel, obs_heading, age, w.kicked, heard, keepers,
-                    m.fullstate[0] != 0, c, w.position, w.velocity, w.heading, w.confidence)
+                    m.fullstate[0] != 0, c, w.position, w.velocity, w.heading, w.confidence,
+                    w.felt)
+  for i in range(players):
+    # After such a kick the framework's ActHandler sends nothing this cycle ("previous
+    # message not processed yet") only where sense_body felt a collision: otherwise its
+    # update marks every queued command processed (`updateAgentAndBallAfterSense`).  In the
+    # server's logs 8 of 52 kicks not carried out were followed by a silent cycle.
+    if m.hole[i] and w.felt[i] == 0.0:
+      m.hole[i] = 0
   deciding = 0
   for i in range(heading.shape[0]):
     me = i + 1
@@ -219,6 +235,12 @@ def _plan(visible, obs_pos, obs_vel, obs_heading, age, kicks, heading, neck, kee
   """`team_cycle` on the team's and the world model's records (one-element arrays)."""
   return team_cycle(visible, obs_pos, obs_vel, obs_heading, age, kicks, heading, neck, keepers,
                     takers_strategy, memory[0], world[0], bundle[0])
+
+
+@kernel
+def _last_words(keepers, memory, world, bundle):
+  """`say_all` on the team's and the world model's records (one-element arrays)."""
+  say_all(keepers, memory[0], world[0], bundle[0])
 
 
 @kernel
@@ -357,12 +379,45 @@ class Team:
       self._heading, self._neck = state["heading"], state["neck"]
 
   def reset(self) -> None:
-    """Forgets any pass under way and every belief, for a new episode."""
+    """A new episode: forgets any pass under way and the beliefs the referee's message
+    wipes (`worldmodel.WorldModel.reset`).  What each player said in the last cycle of the
+    episode before is heard in the first of this one."""
+    m = self.memory[0]
+    if m["clock"][0] > 0 and not self.fullstate:
+      _last_words(self.keepers, self.memory, self.world.record, self.c)
+    else:
+      m["said"] = 0.0
+    self._new_episode()
+    self.world.reset()
+
+  def forget(self) -> None:
+    """Forgets everything, as newly started players know nothing (a fresh task's first
+    episode then plays as a fresh team's)."""
+    self.memory[0]["said"] = 0.0
+    self._new_episode()
+    self.world.forget()
+
+  def state(self) -> dict:
+    """What carries over to the next episode, for a checkpoint: the team's and the world
+    model's records, as bytes (copies)."""
+    return {"team_memory": self.memory.view(np.uint8).copy(),
+            "team_world": self.world.record.view(np.uint8).copy()}
+
+  def load_state(self, state: dict) -> None:
+    """Restores what `state` returned; ValueError if it is not this team's."""
+    for key, record in (("team_memory", self.memory), ("team_world", self.world.record)):
+      a = np.asarray(state[key])
+      if a.dtype != np.uint8 or a.shape != (record.nbytes,):
+        raise ValueError(f"{key} holds {a.size} {a.dtype} values; this team's is "
+                         f"{record.nbytes} bytes")
+    self.memory.view(np.uint8)[:] = state["team_memory"]
+    self.world.record.view(np.uint8)[:] = state["team_world"]
+
+  def _new_episode(self) -> None:
     self.pass_rank[:] = -1
     m = self.memory[0]
-    m["kicks_seen"], m["hole"], m["command"], m["said"], m["clock"] = 0.0, 0, 0, 0.0, 0
+    m["kicks_seen"], m["hole"], m["command"], m["clock"] = 0.0, 0, 0, 0
     self._forget_chases()
-    self.world.reset()
 
   def _forget_chases(self) -> None:
     self.chase[:, :2] = np.nan

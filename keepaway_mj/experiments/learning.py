@@ -230,7 +230,7 @@ def _resume(out, config):
   """The checkpoint's arrays, the run's config and its curve rows, all checked to agree."""
   saved = load_checkpoint(out / "checkpoint.npz")
   saved_config = config_from_checkpoint(saved)
-  if int(saved["version"]) < 3:
+  if int(saved["version"]) < 4:
     raise ValueError(f"{out}/checkpoint.npz is from an older keepaway-mj (version "
                      f"{int(saved['version'])}): it can be evaluated but not resumed")
   if str(saved["run_id"]) != run_identity(saved_config):
@@ -281,6 +281,7 @@ def _run(config, out, resume, initial, progress, interrupt_after, checkpoint_eve
     try:
       learner.load_state(saved)
       env.task.load_state(checkpoint.task_state(saved))
+      runner.team.load_state(checkpoint.team_state(saved))
     except (ValueError, TypeError, KeyError) as e:
       raise ValueError(f"{out}/checkpoint.npz does not fit its run: {e}") from None
     runner.episode, runner.total_cycles = int(saved["episodes"]), int(saved["cycles"])
@@ -305,7 +306,8 @@ def _run(config, out, resume, initial, progress, interrupt_after, checkpoint_eve
     checkpoint.save(out / "checkpoint.npz", config=json.dumps(dataclasses.asdict(config)),
                     learner_kind=config.learner, learner_state=learner.state(),
                     run_id=run_identity(config), curve_sha256=curve.digest(text),
-                    task_state=env.task.state(), episodes=runner.episode,
+                    task_state=env.task.state(), team_state=runner.team.state(),
+                    episodes=runner.episode,
                     cycles=runner.total_cycles, wall_s=wall_before + time.perf_counter() - start,
                     source_run_id=source_run_id)
 

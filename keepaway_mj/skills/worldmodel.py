@@ -29,7 +29,7 @@ from keepaway_mj.skills.motion import drift
 
 @kernel
 def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, heard, keepers, fullstate, c, pos,
-           vel, facing, conf):
+           vel, facing, conf, felt):
   """Advances every agent's beliefs (agents, objects, ...) by one cycle, in place.
 
   Args:
@@ -42,6 +42,8 @@ def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, heard, keepers, 
     fullstate: the observations are the exact state every cycle (vision "full"), taken as
       they come, as the framework takes a fullstate message.
     c: `constants.make()`'s record.
+    felt: (agents,) set to 1 where the agent's sense_body felt a collision this cycle
+      (`_felt_collision`; never under fullstate), else 0.
   """
   agents, objects = age.shape
   for i in range(agents):
@@ -50,6 +52,7 @@ def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, heard, keepers, 
     first, last = (keepers + 1, objects) if keeper else (1, keepers + 1)
     for j in range(objects):
       conf[i, j] = max(0.0, 1.0 - age[i, j] / c.confidence_cycles)
+    felt[i] = 0.0
     if visible[i, 0] and fullstate:
       _take_all(visible, obs_pos, obs_vel, obs_heading, age, i, pos, vel, facing)
       _opponent_has_it(pos[i, me, 0], pos[i, me, 1], first, last, conf[i], c, pos[i], vel[i])
@@ -80,8 +83,9 @@ def update(visible, obs_pos, obs_vel, obs_heading, age, kicked, heard, keepers, 
     # dead-reckoned (`_own_position`) until a see of this cycle places it.
     vel[i, me, 0], vel[i, me, 1] = obs_vel[i, me, 0], obs_vel[i, me, 1]
     facing[i, me] = obs_heading[i, me]
-    _own_position(own_x, own_y, own_vx, own_vy, kicked[i], me, not math.isinf(age[i, 0]),
-                  conf[i], c, pos[i], vel[i])
+    if _own_position(own_x, own_y, own_vx, own_vy, kicked[i], me, not math.isinf(age[i, 0]),
+                     conf[i], c, pos[i], vel[i]):
+      felt[i] = 1.0
     if visible[i, me] and age[i, me] < 1.0:
       pos[i, me, 0], pos[i, me, 1] = obs_pos[i, me, 0], obs_pos[i, me, 1]
     bvx = vel[i, 0, 0] if keeper else -vel[i, 0, 0]
@@ -225,7 +229,7 @@ def _own_position(own_x, own_y, own_vx, own_vy, kicked, me, ball_known, conf, c,
   (÷ player_decay: the move that left it so), exact but for a collision, which the server
   undoes and the report does not show; where the framework feels a collision
   (`_felt_collision`), moved as its last command predicted.  The true place comes back with
-  the next see."""
+  the next see.  Returns whether it felt a collision."""
   hit, px, py = False, own_x, own_y
   if ball_known:
     hit, px, py = _felt_collision(own_x, own_y, own_vx, own_vy, kicked, me, conf, c, pos, vel)
@@ -235,6 +239,7 @@ def _own_position(own_x, own_y, own_vx, own_vy, kicked, me, ball_known, conf, c,
     svx, svy = _sensed(vel[me, 0], vel[me, 1])
     pos[me, 0] = own_x + svx / c.player_decay
     pos[me, 1] = own_y + svy / c.player_decay
+  return hit
 
 
 @kernel
@@ -319,11 +324,13 @@ def _beliefs_dtype(agents: int) -> np.dtype:
                    ("velocity", np.float64, (agents, objects, 2)),
                    ("heading", np.float64, (agents, objects)),
                    ("confidence", np.float64, (agents, objects)),
-                   ("kicked", np.float64, (agents, 8))])
+                   ("kicked", np.float64, (agents, 8)),
+                   ("felt", np.float64, (agents,))])
 
 
 class WorldModel:
-  """Beliefs of every agent: position, velocity (agents, objects, 2) and confidence."""
+  """Beliefs of every agent: position, velocity (agents, objects, 2) and confidence, each
+  agent's last command (`own_kick`) and whether it felt a collision this cycle."""
 
   def __init__(self, agents: int):
     # One record, so that the team's kernel takes all four in one argument.
@@ -331,12 +338,27 @@ class WorldModel:
     beliefs = self.record[0]
     self.position, self.velocity = beliefs["position"], beliefs["velocity"]
     self.confidence, self.kicked = beliefs["confidence"], beliefs["kicked"]
-    self.heading = beliefs["heading"]
+    self.heading, self.felt = beliefs["heading"], beliefs["felt"]
 
   def reset(self) -> None:
-    """Forgets everything, for a new episode."""
+    """A new episode: forgets the ball and the other players, as the referee's message makes
+    the framework's players do (`WorldModel::resetEpisode`), but not where each agent
+    believes itself, its velocity or its last command, which the framework keeps until its
+    next see and sense_body put them right."""
+    agents = self.position.shape[0]
+    own = [(self.position[i, i + 1].copy(), self.velocity[i, i + 1].copy())
+           for i in range(agents)]
+    kicked = self.kicked.copy()
+    self.forget()
+    for i, (p, v) in enumerate(own):
+      self.position[i, i + 1], self.velocity[i, i + 1] = p, v
+    self.kicked[:] = kicked
+
+  def forget(self) -> None:
+    """Forgets everything, as a newly started player knows nothing."""
     self.position[:] = 0.0
     self.velocity[:] = 0.0
     self.confidence[:] = 0.0
     self.heading[:] = 0.0
     self.kicked[:] = 0.0
+    self.felt[:] = 0.0

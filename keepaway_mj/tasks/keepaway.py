@@ -136,9 +136,10 @@ class Keepaway(control.Task):
 
   def state(self) -> dict:
     """What carries over from one episode to the next, for a checkpoint: the random
-    stream's state and the players' headings and necks (copies)."""
+    stream's state, the players' headings and necks, and what the vision keeps of the
+    episode's end (`vision_old`, with quantised or limited vision after an episode; copies)."""
     return {"random": self.random.bit_generator.state, "headings": self._headings.copy(),
-            "necks": self._necks.copy()}
+            "necks": self._necks.copy(), **self._vision.state()}
 
   def load_state(self, state: dict) -> None:
     """Restores what `state` returned; ValueError or TypeError if it is not this task's."""
@@ -146,6 +147,7 @@ class Keepaway(control.Task):
     if headings.shape != self._headings.shape or necks.shape != self._necks.shape:
       raise ValueError(f"the state is of {headings.size} players' headings and {necks.size} "
                        f"necks; this task has {self.players} players")
+    self._vision.load_state(state)          # checked first: it raises on a bad shape
     self.random.bit_generator.state = state["random"]
     self._headings[:], self._necks[:] = headings, necks
 
@@ -235,6 +237,8 @@ class Keepaway(control.Task):
     self.end_reason = coach.END_REASONS[ended]
     if not ended and self.cycle >= self.time_limit_cycles:
       self.end_reason = "time"
+    if self.end_reason is not None:
+      self._vision.episode_ends()     # what a late see at the next reset shows
     self._observation = self._vision.observe(self.cycle, pos, vel, heading, neck)
 
   def get_observation(self, physics):

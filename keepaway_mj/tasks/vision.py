@@ -199,6 +199,17 @@ class _Vision:
     self._shapes = (agents, agents + 1, 2), (agents, agents + 1)
     self.kicks = np.zeros(agents)     # sense_body's kick counts; the task keeps them
 
+  def episode_ends(self) -> None:
+    """Called before the last cycle's `observe` of an episode (nothing to keep here)."""
+
+  def state(self) -> dict:
+    """What carries over to the next episode, for a checkpoint (nothing here)."""
+    return {}
+
+  def load_state(self, state: dict) -> None:
+    """Restores what `state` returned."""
+    del state
+
   def _observation(self, position, velocity, facing, visible, age, pos, vel, heading, neck):
     # Item by item: a third cheaper than OrderedDict(pairs), and this runs every cycle.
     observation = collections.OrderedDict()
@@ -264,21 +275,56 @@ class LimitedVision(_Vision):
 
   half_cone = HALF_CONE
 
+  # The state of the last cycle but one of the episode before (position, velocity, heading,
+  # neck), which a see sent after that cycle's think reports; None before the first.
+  _old = None
+
   def reset(self, rng, pos, vel, heading, neck):
     n = self.agents
     phases = VISION.see_period_ms // VISION.see_phase_ms
     ph = rng.integers(0, phases, n) * VISION.see_phase_ms
     self._schedule = see_schedule(ph)
     self._late = late_schedule(ph) & self._late_agents
-    self._prev = (pos.copy(), vel.copy(), heading.copy(), neck.copy())   # last cycle's state
     self._no_late = np.zeros(n, bool)
     self._position = np.zeros((n, n + 1, 2))
     self._velocity = np.zeros((n, n + 1, 2))
     self._facing = np.zeros((n, n + 1))
     self._last_seen = np.full((n, n + 1), -np.inf)
     self._settings = _see_settings(self.half_cone)
-    # Every agent gets its first see as the episode starts.
-    return self._see(0, np.ones(n, bool), pos, vel, heading, neck)
+    # The see clocks run on through the referee's reset, whose message wipes the
+    # framework's beliefs first (`WorldModel::resetEpisode`; players' logs): an agent whose
+    # see falls on this cycle boundary sees the new field; one whose see was sent after the
+    # old episode's last think saw the old field a cycle before its end, and takes that see
+    # now; the others see nothing until their next see.
+    sees, late = self._schedule[0], self._late[0]
+    if self._old is None:
+      sees, late = sees & ~late, None
+      self._prev = (pos.copy(), vel.copy(), heading.copy(), neck.copy())
+    else:
+      self._prev = self._old
+    self._old = None
+    # (`_timed_see` then keeps this cycle's state in `_prev`, as "last cycle's".)
+    return self._see(0, sees, pos, vel, heading, neck, late)
+
+  def episode_ends(self) -> None:
+    self._old = tuple(a.copy() for a in self._prev)
+
+  def state(self) -> dict:
+    return {} if self._old is None else {"vision_old": np.stack(
+        [self._old[0][:, 0], self._old[0][:, 1], self._old[1][:, 0], self._old[1][:, 1],
+         np.r_[0.0, self._old[2]], np.r_[0.0, self._old[3]]])}
+
+  def load_state(self, state: dict) -> None:
+    old = state.get("vision_old")
+    if old is None:
+      self._old = None
+      return
+    old = np.asarray(old, float)
+    if old.shape != (6, self.agents + 1):
+      raise ValueError(f"vision_old has shape {old.shape}; this vision's is "
+                       f"{(6, self.agents + 1)}")
+    self._old = (np.column_stack(old[:2]), np.column_stack(old[2:4]), old[4, 1:].copy(),
+                 old[5, 1:].copy())
 
   def observe(self, cycle, pos, vel, heading, neck):
     return self._see(cycle, self._schedule[cycle % 3], pos, vel, heading, neck,

@@ -15,7 +15,7 @@ from keepaway_mj.views import frames
 
 
 class KeepawayEnv(gymnasium.Env):
-  """Keepaway at the paper's decision level: `gymnasium.make("keepaway_mj/Keepaway-v4")`.
+  """Keepaway at the paper's decision level: `gymnasium.make("keepaway_mj/Keepaway-v5")`.
 
   ## Description
 
@@ -23,7 +23,7 @@ class KeepawayEnv(gymnasium.Env):
   (Stone, Sutton & Singh 2001). Each `step` is one decision of the keeper with the ball (the
   paper's decision step): hold it or pass it. The framework's skills play everyone else, and
   that keeper's moves, until the next decision step of any keeper or the episode's end.
-  `import keepaway_mj` registers the id; `gymnasium.make("keepaway_mj:keepaway_mj/Keepaway-v4")`
+  `import keepaway_mj` registers the id; `gymnasium.make("keepaway_mj:keepaway_mj/Keepaway-v5")`
   works without the import.
 
   ## Action space
@@ -88,6 +88,11 @@ class KeepawayEnv(gymnasium.Env):
 
   ## Version history
 
+  - v5 (keepaway-mj 0.7.0): the episode's start as the framework's players get it (the
+    referee's reset wipes their beliefs; only a see on the reset's boundary shows the new
+    field, a late one the old) and their silent cycles (only after a kick not carried out
+    with a felt collision): the same spaces; with quantised or limited vision the play
+    differs (see CHANGELOG.md, 0.7.0), with full vision it is unchanged.
   - v4 (keepaway-mj 0.6.0): the framework's players' own place between sees (dead-reckoned,
     wrong after a collision until the next see) and their word of the ball (a pass heard by
     teammates a cycle later): the same spaces; with quantised or limited vision the play

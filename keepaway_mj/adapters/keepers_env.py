@@ -35,7 +35,8 @@ time_limit (s; inf by default, as the paper's episodes), render_mode (None or
 "rgb_array": the overhead camera, needs MUJOCO_GL=egl or osmesa), takers_strategy (a
 name in `keepaway_mj.skills.taker.TAKERS`).
 
-Version history: v4 (keepaway-mj 0.6.0), the framework's players' own place between sees and
+Version history: v5 (keepaway-mj 0.7.0), the episode's start and the silent cycles as the
+framework's players play them (docs/envs/pettingzoo.md); v4 (keepaway-mj 0.6.0), the framework's players' own place between sees and
 their word of the ball (docs/envs/pettingzoo.md); v3 (keepaway-mj 0.5.0), the server's see
 timing and the framework's world
 model in its order (docs/envs/pettingzoo.md); v2 (keepaway-mj 0.4.0), a pass under way follows the teammate ranked k-th
@@ -59,7 +60,7 @@ from keepaway_mj.views import frames
 class KeepersParallelEnv(ParallelEnv):
   """The keepers of the keepaway task as PettingZoo agents at their decision steps."""
 
-  metadata = {"name": "keepaway_keepers_v4", "render_modes": ["rgb_array"],
+  metadata = {"name": "keepaway_keepers_v5", "render_modes": ["rgb_array"],
               "render_fps": frames.FPS}
 
   def __init__(self, keepers: int = Game.keepers, takers: int = Game.takers,

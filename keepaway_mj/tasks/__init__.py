@@ -120,6 +120,10 @@ range, raises `ValueError` naming it.
 - 0.6.0: with quantised or limited vision, each player's own slot of `position` (and its
   `visible`, `age`) is where its last see placed it, not where it is now: the server's
   players localise themselves from each see's flags (`self_position` stays exact).
+- 0.7.0: with quantised or limited vision, the episode's first observation is the reset's
+  see clocks': only a player whose see falls on the reset's boundary sees the new field, one
+  whose see of the old episode's last cycle came after its think sees the old field (a cycle
+  before the end), the others nothing (see CHANGELOG.md, 0.7.0).
 """
 
 from keepaway_mj.tasks.keepaway import DEFAULTS, TASKS, Environment, Keepaway, load, no_op

@@ -10,6 +10,13 @@ from reset_rows import drop_reset
 from keepaway_mj.experiments import server_replay as sr
 D, vision, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
 
+def hist(groups, label):
+  """The share of each group's first dashes in cycles 0..5."""
+  for k, v in groups.items():
+    v = np.asarray(v, float); v = v[~np.isnan(v)]
+    print(label, k, ' '.join('%d:%.3f' % (c, np.mean(v == c)) for c in range(6)))
+
+
 def show(data, label, offset):
   """`offset`: the cycle after the reset of each episode's first row."""
   ep, b, p = data['episode'], data['ball'], data['players']
@@ -27,6 +34,7 @@ def show(data, label, offset):
     groups['nearest keeper'].append(first[near])
     groups['other keepers'] += [first[k] for k in range(3) if k != near]
     groups['takers'] += first[3:]
+  hist(groups, label)
   print(label, '  '.join('%s: first dash in cycle %.2f (q10/50/90 %s)' % (
         k, np.nanmean(v), np.nanquantile(v, [.1, .5, .9])) for k, v in groups.items()))
 

@@ -40,10 +40,11 @@ def overlap(row) -> bool:
 
 
 def test_always_hold_is_near_the_servers(quantised):
-  # Within or just outside the server's interval, run to run: with quantised vision ours plays
-  # Always Hold in 2.84 ± 0.04 s over 2,000 episodes (0.6.0), the server's runs of 200–1,000
-  # episodes in 2.88–3.06 s, and 3.13 s in a CI run of 300, so ours is 1–9% shorter; issue 22
-  # tracks it.  This bound catches a game that drifts further from the server's.
+  # Within the server's interval: with quantised vision ours plays Always Hold in 2.91 ± 0.04 s
+  # over 2,000 episodes (0.7.0), the server 2.94 ± 0.04 s over its four runs of 2026-12-24
+  # (2,400 episodes); but its runs of 200–1,000 episodes range over 2.88–3.06 s, and a CI run of
+  # 300 gave 3.13 s, so an interval test on 300 would fail now and then.  This bound catches a
+  # game that drifts from the server's.
   _, result = quantised
   row = result["rows"]["hold"]
   assert row["ours"]["episodes"] == OURS_EPISODES and row["server"]["episodes"] == EPISODES
@@ -51,9 +52,9 @@ def test_always_hold_is_near_the_servers(quantised):
 
 
 def test_random_is_near_the_servers(quantised):
-  # Not within its interval: with quantised vision ours plays Random 3–6% shorter than the
-  # server (5.18 ± 0.08 s over 2,000 episodes against 5.36–5.51 s; README); issue 22 tracks
-  # it.  This bound catches a game that drifts further from the server's.
+  # Not within its interval: with quantised vision ours plays Random 3–4% shorter than the
+  # server (5.20 ± 0.07 s over 2,000 episodes, 0.7.0, against 5.34 ± 0.07 s pooled; README);
+  # issue 22 tracks it.  This bound catches a game that drifts further from the server's.
   _, result = quantised
   assert abs(result["rows"]["random"]["ours_over_server"] - 1) < 0.15, result["rows"]["random"]
 

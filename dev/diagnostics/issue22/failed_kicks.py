@@ -3,7 +3,7 @@ The server's from its players' logs (`server/run.py --player-log DIR/msg`: sense
 count) and its .rcl; ours from our own games.  POLICY=hand-2005 python failed_kicks.py DIR VISION N"""
 import collections, glob, os, re, sys
 import numpy as np
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..'))
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..'))  # after PYTHONPATH: another tree may be tried
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', 'tests'))
 D, vision, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
 

@@ -3,7 +3,7 @@
 kick or send nothing.  The server's from its .rcl (`server/run.py --text-log`), ours from our
 own games.  POLICY=random python start_commands.py DIR VISION N"""
 import collections, os, re, sys
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..'))
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..'))  # after PYTHONPATH: another tree may be tried
 from keepaway_mj import seeding, tasks
 from keepaway_mj.decisions import policies
 from keepaway_mj.decisions.policy_space import Team

@@ -355,12 +355,11 @@ def hold_team(env, seed=3):
 
 def test_a_see_sent_after_the_old_episodes_last_think_shows_the_old_field():
   env = tasks.load(seed=3, vision="quantised")
-  runner, late_seen = Runner(env, hold_team(env)), 0
+  team, late_seen = hold_team(env), 0
   for _ in range(12):
     trail = Trail()
-    runner.recorders, runner._on_cycle = [trail], [trail]
-    runner.run(1)
-    old, new = trail.positions[-2], None     # the state a cycle before the episode's end
+    Runner(env, team, [trail]).run(1)        # the task and the team carry on between runners
+    old = trail.positions[-2]                # the state a cycle before the episode's end
     obs = env.reset().observation
     new = env.physics.positions()
     for i in range(env.task.players):

@@ -97,8 +97,9 @@ class Keepaway(control.Task):
     self.random = np.random.default_rng(seed)
     self.start = CornerStart(keepers, takers, region)
     self.referee = Referee(keepers, region)
-    # The server's see timing as our harness's players get it (player logs, 3 runs of 3):
-    # the keepers' see clocks put half their sees after their think, the takers' none.
+    # The server's see timing as our harness's players get it (message logs, 5 runs of 5):
+    # the keepers' see clocks put half their sees after their think, the takers' none, and
+    # each team's players share one clock.
     self._vision = VISIONS[vision](self.players, late=np.arange(self.players) < keepers)
     cycles = time_limit / params.TIMING.cycle_s
     self.time_limit_cycles = math.inf if math.isinf(cycles) else max(1, round(cycles))

@@ -281,8 +281,14 @@ class LimitedVision(_Vision):
 
   def reset(self, rng, pos, vel, heading, neck):
     n = self.agents
+    # One see clock per team, the takers' a fixed lag after the keepers' (the agents flagged
+    # `late` are the keepers): the server starts a player's clock as it connects, and the
+    # harness connects each team at once: in its message logs the three keepers' sees, and
+    # the two takers', always came in the same cycles.  Before 0.8.0 each player drew its
+    # own clock, so two takers saw in the same cycles in a third of episodes.
     phases = VISION.see_period_ms // VISION.see_phase_ms
-    ph = rng.integers(0, phases, n) * VISION.see_phase_ms
+    lag = np.where(self._late_agents, 0, VISION.takers_see_lag_ms // VISION.see_phase_ms)
+    ph = (rng.integers(0, phases) + lag) % phases * VISION.see_phase_ms
     self._schedule = see_schedule(ph)
     self._late = late_schedule(ph) & self._late_agents
     self._no_late = np.zeros(n, bool)

@@ -5,7 +5,7 @@ env, where a decision's time goes, and the most a batched env could gain.
 
 On one core (the process pins itself to CPU 0 where it can; the JSON says if not), all
 after a warm-up, with the first use (the kernels' compile or cache load) timed apart:
-(a) decisions/s of `gymnasium.make_vec("keepaway_mj/Keepaway-v5", num_envs=G,
+(a) decisions/s of `gymnasium.make_vec("keepaway_mj/Keepaway-v6", num_envs=G,
     vectorization_mode="sync")` with random valid actions, G = 1, 4 and --games, wall and CPU
     time.  A decision is a sub-env's step that carries one out: the step after an episode's
     end only resets (gymnasium's next-step autoreset) and is not counted.  Beside it, the same
@@ -39,7 +39,7 @@ import mujoco
 from keepaway_mj import atomic, kernels
 from keepaway_mj.configs import flag_type
 
-ENV_ID = "keepaway_mj/Keepaway-v5"
+ENV_ID = "keepaway_mj/Keepaway-v6"
 SAMPLES = 1000           # argument copies kept per kernel for the replay
 CAPTURE = 5000           # decisions played with the kernels tapped
 REPLAYS = 3              # replays per kernel and round; the fastest counts

@@ -12,7 +12,7 @@ import argparse
 import gymnasium
 import numpy as np
 
-import keepaway_mj  # noqa: F401  (registers keepaway_mj/Keepaway-v5)
+import keepaway_mj  # noqa: F401  (registers keepaway_mj/Keepaway-v6)
 from keepaway_mj import seeding
 from keepaway_mj.configs import flag_type
 from keepaway_mj.learning import tilings
@@ -25,7 +25,7 @@ def main():
   p.add_argument("--seed", type=flag_type(int, positive=False), default=0)
   p.add_argument("--alpha", type=flag_type(float), default=0.25, help="step size")
   args = p.parse_args()
-  env = gymnasium.make("keepaway_mj/Keepaway-v5")
+  env = gymnasium.make("keepaway_mj/Keepaway-v6")
   learner = QLearner(3, tilings.preset("2001"), alpha=args.alpha,
                      seed=seeding.derive(args.seed, "learner"))
   durations, played = [], 0.0

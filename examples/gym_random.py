@@ -8,7 +8,7 @@ import argparse
 import gymnasium
 import numpy as np
 
-import keepaway_mj  # noqa: F401  (registers keepaway_mj/Keepaway-v5)
+import keepaway_mj  # noqa: F401  (registers keepaway_mj/Keepaway-v6)
 from keepaway_mj.configs import flag_type
 
 
@@ -17,7 +17,7 @@ def main():
   p.add_argument("--hours", type=flag_type(float), default=2.0, help="simulated hours to play")
   p.add_argument("--seed", type=flag_type(int, positive=False), default=0)
   args = p.parse_args()
-  env = gymnasium.make("keepaway_mj/Keepaway-v5")
+  env = gymnasium.make("keepaway_mj/Keepaway-v6")
   env.action_space.seed(args.seed)
   durations, played = [], 0.0
   obs, info = env.reset(seed=args.seed)

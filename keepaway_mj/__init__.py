@@ -30,10 +30,10 @@ __version__ = _version()
 
 
 def _register_gymnasium() -> None:
-  """Makes gymnasium.make("keepaway_mj/Keepaway-v5") work after `import keepaway_mj`."""
+  """Makes gymnasium.make("keepaway_mj/Keepaway-v6") work after `import keepaway_mj`."""
   import gymnasium
-  if "keepaway_mj/Keepaway-v5" not in gymnasium.registry:
-    gymnasium.register(id="keepaway_mj/Keepaway-v5",
+  if "keepaway_mj/Keepaway-v6" not in gymnasium.registry:
+    gymnasium.register(id="keepaway_mj/Keepaway-v6",
                        entry_point="keepaway_mj.adapters.gym_env:KeepawayEnv")
 
 

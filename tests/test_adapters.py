@@ -19,17 +19,17 @@ from keepaway_mj.decisions.state_variables import names, state_variables
                                   dict(keepers=11, takers=11, region=8.0)])
 def test_check_env_passes(size):
   # The render check needs OpenGL: tests/test_interfaces.py runs it where EGL works.
-  check_env(gymnasium.make("keepaway_mj/Keepaway-v5", **size).unwrapped, skip_render_check=True)
+  check_env(gymnasium.make("keepaway_mj/Keepaway-v6", **size).unwrapped, skip_render_check=True)
 
 
 def test_make_with_and_without_the_import():
-  env = gymnasium.make("keepaway_mj/Keepaway-v5", keepers=4, takers=3, region=25.0)
+  env = gymnasium.make("keepaway_mj/Keepaway-v6", keepers=4, takers=3, region=25.0)
   assert env.observation_space.shape == (19,) and env.action_space.n == 4
-  env = gymnasium.make("keepaway_mj:keepaway_mj/Keepaway-v5", vision="limited")
+  env = gymnasium.make("keepaway_mj:keepaway_mj/Keepaway-v6", vision="limited")
   obs, info = env.reset(seed=0)
   assert env.observation_space.contains(obs) and set(info) == {"forward", "cycles", "end_reason"}
   with pytest.raises(ValueError, match="keepers"):
-    gymnasium.make("keepaway_mj/Keepaway-v5", keepers=1)
+    gymnasium.make("keepaway_mj/Keepaway-v6", keepers=1)
 
 
 def test_observations_are_the_coachs_state_variables():
@@ -108,7 +108,7 @@ def test_render_is_refused_clearly():
 def test_rgb_array_without_a_renderer_is_a_clear_error():
   # The tests run with MUJOCO_GL=disable: making the env (as SB3's make_vec_env does)
   # must work, and only render() may fail, saying what to set.
-  env = gymnasium.make("keepaway_mj/Keepaway-v5", render_mode="rgb_array")
+  env = gymnasium.make("keepaway_mj/Keepaway-v6", render_mode="rgb_array")
   assert env.render_mode == "rgb_array"
   env.reset(seed=0)
   with pytest.raises(RuntimeError, match="MUJOCO_GL=egl.*MUJOCO_GL=osmesa"):
@@ -119,7 +119,7 @@ def test_rgb_array_without_a_renderer_is_a_clear_error():
 
 @pytest.mark.parametrize("mode", ["sync", "async"])
 def test_vector_envs_run_through_episode_ends(mode):
-  envs = gymnasium.make_vec("keepaway_mj/Keepaway-v5", num_envs=2, vectorization_mode=mode,
+  envs = gymnasium.make_vec("keepaway_mj/Keepaway-v6", num_envs=2, vectorization_mode=mode,
                             time_limit=3.0)
   envs.action_space.seed(0)
   obs, info = envs.reset(seed=0)
@@ -188,7 +188,7 @@ def test_the_final_observation_is_a_fresh_view_of_the_end(size):
 
 
 def test_observation_names_are_the_state_variables_in_order():
-  env = gymnasium.make("keepaway_mj/Keepaway-v5", keepers=4, takers=3, region=25.0)
+  env = gymnasium.make("keepaway_mj/Keepaway-v6", keepers=4, takers=3, region=25.0)
   names_ = env.unwrapped.observation_names
   assert names_ == tuple(names(4, 3)) and len(names_) == env.observation_space.shape[0] == 19
   assert names_[:2] == ("dist(K1,C)", "dist(K1,K2)") and names_[-1] == "min_ang(K4,K1,T)"
@@ -218,7 +218,7 @@ def test_the_takers_strategy_is_chosen_by_name():
   default, paper = trace("framework-2005"), trace("paper-2001")
   assert all(np.array_equal(a, b) for a, b in zip(default, trace("framework-2005")))
   assert not all(a.shape == b.shape and np.array_equal(a, b) for a, b in zip(default, paper))
-  assert gymnasium.make("keepaway_mj/Keepaway-v5", takers_strategy="paper-2001").unwrapped.team \
+  assert gymnasium.make("keepaway_mj/Keepaway-v6", takers_strategy="paper-2001").unwrapped.team \
       .takers_strategy == "paper-2001"
   with pytest.raises(ValueError, match="unknown taker strategy"):
     KeepawayEnv(takers_strategy="zone")

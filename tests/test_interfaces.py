@@ -162,7 +162,7 @@ def check_frame(frame, physics, keepers, region):
       assert (p[:, 0] > p[:, 2] + 40).any(), ("taker", i, p)           # red
 
 
-env = gymnasium.make("keepaway_mj/Keepaway-v5", render_mode="rgb_array", keepers=4, takers=3,
+env = gymnasium.make("keepaway_mj/Keepaway-v6", render_mode="rgb_array", keepers=4, takers=3,
                      region=25.0)
 env.reset(seed=0)
 physics = env.unwrapped.runner.env.physics
@@ -250,7 +250,7 @@ def test_check_env_passes_headless_with_no_mujoco_gl_set(tmp_path):
     pytest.skip("neither EGL nor OSMesa loads on this machine")
   code = ("import os, gymnasium, keepaway_mj\n"
           "from gymnasium.utils.env_checker import check_env\n"
-          "check_env(gymnasium.make('keepaway_mj/Keepaway-v5'))     # renders every declared mode\n"
+          "check_env(gymnasium.make('keepaway_mj/Keepaway-v6'))     # renders every declared mode\n"
           "print(os.environ['MUJOCO_GL'])\n")
   run = subprocess.run([sys.executable, "-c", code], env=headless_env(), cwd=tmp_path,
                        capture_output=True, text=True, timeout=600)

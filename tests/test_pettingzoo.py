@@ -143,7 +143,7 @@ def test_render_mode_and_numpy_sizes():
     KeepawayParallelEnv(keepers=200)
 
 
-# keepaway_mj_v5: a cycle limit by default, finite observation bounds, flat actions.
+# keepaway_mj_v6: a cycle limit by default, finite observation bounds, flat actions.
 
 def decoded(flat):
   """The dict action a flat one stands for, decoded here as the card describes it."""
@@ -346,7 +346,7 @@ def test_the_card_tells_the_version_and_the_defaults_the_code_has():
   from keepaway_mj.adapters.keepers_env import KeepersParallelEnv
   for name in (KeepawayParallelEnv.metadata["name"], KeepersParallelEnv.metadata["name"]):
     assert f"`{name}`" in card
-  assert KeepawayParallelEnv.metadata["name"] == "keepaway_mj_v5"
+  assert KeepawayParallelEnv.metadata["name"] == "keepaway_mj_v6"
   assert f"max_cycles` = {MAX_CYCLES:,} cycles by default" in card
   flat = card[card.index('actions="flat"`: one'):]            # the flat action's table, in order
   places = [flat.find(f"`{name}`") for name in FLAT_ACTION_NAMES]

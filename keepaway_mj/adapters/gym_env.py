@@ -15,7 +15,7 @@ from keepaway_mj.views import frames
 
 
 class KeepawayEnv(gymnasium.Env):
-  """Keepaway at the paper's decision level: `gymnasium.make("keepaway_mj/Keepaway-v5")`.
+  """Keepaway at the paper's decision level: `gymnasium.make("keepaway_mj/Keepaway-v6")`.
 
   ## Description
 
@@ -23,7 +23,7 @@ class KeepawayEnv(gymnasium.Env):
   (Stone, Sutton & Singh 2001). Each `step` is one decision of the keeper with the ball (the
   paper's decision step): hold it or pass it. The framework's skills play everyone else, and
   that keeper's moves, until the next decision step of any keeper or the episode's end.
-  `import keepaway_mj` registers the id; `gymnasium.make("keepaway_mj:keepaway_mj/Keepaway-v5")`
+  `import keepaway_mj` registers the id; `gymnasium.make("keepaway_mj:keepaway_mj/Keepaway-v6")`
   works without the import.
 
   ## Action space
@@ -88,6 +88,10 @@ class KeepawayEnv(gymnasium.Env):
 
   ## Version history
 
+  - v6 (keepaway-mj 0.8.0): one see clock per team, as the harness's server runs give them
+    (each team's players see in the same cycles, the takers' clock 50 ms after the
+    keepers'): the same spaces; with quantised or limited vision the play differs (see
+    CHANGELOG.md, 0.8.0), with full vision it is unchanged.
   - v5 (keepaway-mj 0.7.0): the episode's start as the framework's players get it (the
     referee's reset wipes their beliefs; only a see on the reset's boundary shows the new
     field, a late one the old) and their silent cycles (only after a kick not carried out

@@ -35,7 +35,8 @@ time_limit (s; inf by default, as the paper's episodes), render_mode (None or
 "rgb_array": the overhead camera, needs MUJOCO_GL=egl or osmesa), takers_strategy (a
 name in `keepaway_mj.skills.taker.TAKERS`).
 
-Version history: v5 (keepaway-mj 0.7.0), the episode's start and the silent cycles as the
+Version history: v6 (keepaway-mj 0.8.0), one see clock per team (docs/envs/pettingzoo.md);
+v5 (keepaway-mj 0.7.0), the episode's start and the silent cycles as the
 framework's players play them (docs/envs/pettingzoo.md); v4 (keepaway-mj 0.6.0), the framework's players' own place between sees and
 their word of the ball (docs/envs/pettingzoo.md); v3 (keepaway-mj 0.5.0), the server's see
 timing and the framework's world
@@ -60,7 +61,7 @@ from keepaway_mj.views import frames
 class KeepersParallelEnv(ParallelEnv):
   """The keepers of the keepaway task as PettingZoo agents at their decision steps."""
 
-  metadata = {"name": "keepaway_keepers_v5", "render_modes": ["rgb_array"],
+  metadata = {"name": "keepaway_keepers_v6", "render_modes": ["rgb_array"],
               "render_fps": frames.FPS}
 
   def __init__(self, keepers: int = Game.keepers, takers: int = Game.takers,

@@ -89,7 +89,7 @@ def observation_bounds(keepers: int, takers: int, region: float) -> np.ndarray:
 class KeepawayParallelEnv(ParallelEnv):
   """Every player of the keepaway task as a PettingZoo agent, acting every cycle."""
 
-  metadata = {"name": "keepaway_mj_v5", "render_modes": ["rgb_array"], "render_fps": frames.FPS}
+  metadata = {"name": "keepaway_mj_v6", "render_modes": ["rgb_array"], "render_fps": frames.FPS}
 
   def __init__(self, keepers: int = Game.keepers, takers: int = Game.takers,
                region: float = Game.region, vision: str = Game.vision, noise: bool = Game.noise,

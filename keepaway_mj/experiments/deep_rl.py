@@ -4,7 +4,7 @@ The optional extra `deep` (pip install "keepaway-mj[deep]": stable-baselines3 an
 whose CPU build suffices) supplies the algorithms; without it `require` says how to get it.
 
 A run (`DeepJob`) trains one algorithm with SB3's default hyperparameters on
-`gymnasium.make("keepaway_mj/Keepaway-v5")`, the public interface any user trains on, until
+`gymnasium.make("keepaway_mj/Keepaway-v6")`, the public interface any user trains on, until
 the task's cumulative simulated time reaches `hours`, ending after that episode as a `learn`
 run does.  Into its folder it writes `curve.csv` (one row per episode, learn's format:
 episodes over before any decision included, since they spend simulated time too),
@@ -36,7 +36,7 @@ from keepaway_mj.records import curve
 from keepaway_mj.records.curve import CYCLES_PER_HOUR
 from keepaway_mj.registry import Registry
 
-ENV_ID = "keepaway_mj/Keepaway-v5"
+ENV_ID = "keepaway_mj/Keepaway-v6"
 INSTALL = 'pip install "keepaway-mj[deep]"'
 # SB3's algorithms by their class names in stable_baselines3 (imported only when used).
 ALGOS = Registry("deep-RL algorithm")

@@ -124,6 +124,9 @@ range, raises `ValueError` naming it.
   see clocks': only a player whose see falls on the reset's boundary sees the new field, one
   whose see of the old episode's last cycle came after its think sees the old field (a cycle
   before the end), the others nothing (see CHANGELOG.md, 0.7.0).
+- 0.8.0: with quantised or limited vision, each team's players share one see clock, the
+  takers' 50 ms after the keepers': the keepers see in the same cycles as each other, and
+  the takers too (see CHANGELOG.md, 0.8.0).
 """
 
 from keepaway_mj.tasks.keepaway import DEFAULTS, TASKS, Environment, Keepaway, load, no_op

@@ -76,7 +76,7 @@ class Vision:
   see_phase_ms: int = 50                # agents' see clocks are offset in steps of 50 ms
   # A player's see clock starts as it connects, and a team's players connect together: in
   # the harness's server runs each team's players see in the same cycles, the takers' clock
-  # this far after the keepers' (message logs, 5 runs; see `vision.LimitedVision.reset`).
+  # this far after the keepers' (message logs, 4 runs of 4; see `vision.LimitedVision.reset`).
   takers_see_lag_ms: int = 50
   cone_deg: float = 90.0                # full width around body + neck ("limited")
   visible_distance: float = 3.0         # always sensed within this range, m

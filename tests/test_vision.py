@@ -123,7 +123,7 @@ def test_quantised_vision_sees_only_on_its_schedule():
 
 def test_the_keepers_get_half_their_sees_late_and_the_takers_none():
   """The server's synch-mode timing as the framework's players met it in our harness (their
-  message logs, 3 runs): each keeper's sees come fresh, not at all and late in turn, each
+  message logs, 4 runs): each keeper's sees come fresh, not at all and late in turn, each
   taker's fresh, fresh and not at all; every player still sees twice in three cycles."""
   for seed in range(5):
     env = tasks.load("keepaway_3v2_quantised", seed=seed)

@@ -97,7 +97,7 @@ class Keepaway(control.Task):
     self.random = np.random.default_rng(seed)
     self.start = CornerStart(keepers, takers, region)
     self.referee = Referee(keepers, region)
-    # The server's see timing as our harness's players get it (message logs, 5 runs of 5):
+    # The server's see timing as our harness's players get it (message logs, 4 runs of 4):
     # the keepers' see clocks put half their sees after their think, the takers' none, and
     # each team's players share one clock.
     self._vision = VISIONS[vision](self.players, late=np.arange(self.players) < keepers)

@@ -121,3 +121,20 @@ def test_cli_rejects_bad_flags(tmp_path):
                          capture_output=True, text=True)
     assert run.returncode == 2 and word in run.stderr, run.stderr
   assert not (tmp_path / "benchmarks.json").exists()
+
+
+# The real server's quantised vision, every default-harness run of 2026-12-24 pooled (build
+# 922b3eef376644bd; docs/results/server.md, 0.8.0): mean and 95% interval half-width, s.
+SERVER_QUANTISED = {"hold": (2.969, 0.037, 3300), "random": (5.345, 0.062, 3200)}
+
+
+@pytest.mark.parametrize("policy", sorted(SERVER_QUANTISED))
+def test_quantised_play_lies_within_the_servers_pooled_interval(policy):
+  """Ours over 4 seeds of 2,000 episodes (deterministic): Always Hold 2.982 s and Random 5.344 s
+  (0.8.0), inside the server's pooled intervals; 0.7.0, a see clock per player, gave 2.905 and
+  5.175 s, Random 3% short and outside."""
+  game = Game(vision="quantised")
+  durations = [e.duration_s for seed in range(4)
+               for e in benchmarks.evaluate(policy, 2000, seed, game)]
+  mean, half, _ = SERVER_QUANTISED[policy]
+  assert abs(np.mean(durations) - mean) <= half, (policy, np.mean(durations), mean, half)

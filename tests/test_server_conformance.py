@@ -33,30 +33,24 @@ def quantised(server_bin, tmp_path_factory):
   return config, conformance.run(config)
 
 
-def overlap(row) -> bool:
-  """Whether ours and the server's 95% intervals overlap."""
-  o, s = row["ours"], row["server"]
-  return abs(o["mean_s"] - s["mean_s"]) <= o["ci95_s"] + s["ci95_s"]
-
-
 def test_always_hold_is_near_the_servers(quantised):
-  # Within the server's interval: with quantised vision ours plays Always Hold in 2.91 ± 0.04 s
-  # over 2,000 episodes (0.7.0), the server 2.94 ± 0.04 s over its four runs of 2026-12-24
-  # (2,400 episodes); but its runs of 200–1,000 episodes range over 2.88–3.06 s, and a CI run of
-  # 300 gave 3.13 s, so an interval test on 300 would fail now and then.  This bound catches a
-  # game that drifts from the server's.
+  # With quantised vision ours plays Always Hold in 2.98 ± 0.05 s over these 2,000 episodes
+  # (0.8.0), the server 2.97 ± 0.04 s over its six runs of 2026-12-24 (3,300 episodes); but
+  # its runs of 300–600 episodes range over 2.92–3.07 s, and a CI run of 300 gave 3.13 s, so
+  # an interval test on 300 would fail now and then (`test_benchmarks` holds ours to the
+  # pooled interval).  This bound catches a game that drifts from the server's.
   _, result = quantised
   row = result["rows"]["hold"]
   assert row["ours"]["episodes"] == OURS_EPISODES and row["server"]["episodes"] == EPISODES
-  assert abs(row["ours_over_server"] - 1) < 0.10, row
+  assert abs(row["ours_over_server"] - 1) < 0.08, row
 
 
 def test_random_is_near_the_servers(quantised):
-  # Not within its interval: with quantised vision ours plays Random 3–4% shorter than the
-  # server (5.20 ± 0.07 s over 2,000 episodes, 0.7.0, against 5.34 ± 0.07 s pooled; README);
-  # issue 22 tracks it.  This bound catches a game that drifts further from the server's.
+  # With quantised vision ours plays Random in 5.47 ± 0.08 s over these 2,000 episodes (0.8.0;
+  # 5.34 s over 4 seeds), the server 5.35 ± 0.06 s pooled (3,200 episodes); a run of 300 of
+  # the server's varies by about ±0.2 s.  This bound catches a game that drifts from it.
   _, result = quantised
-  assert abs(result["rows"]["random"]["ours_over_server"] - 1) < 0.15, result["rows"]["random"]
+  assert abs(result["rows"]["random"]["ours_over_server"] - 1) < 0.08, result["rows"]["random"]
 
 
 def test_conformance_writes_its_table_and_conditions(quantised):

@@ -342,12 +342,20 @@ def main():
       time.sleep(2)
     else:
       wait_for(lambda: udp_bound(port), 20, "the server to bind its port")
+    # Each team is started at once, the takers as soon as the server has the keepers: the
+    # server starts a player's see clock as it connects, so this is what puts each team's
+    # players on one clock (docs/results/server.md, 0.8.0).  The wall times are recorded.
+    connected = result["connected_s"] = {}
     for i in range(KEEPERS):     # the first team to connect plays on the left: keepers first
       spawn(with_message_log(keeper_cmd, player_log, i, args.player_log_levels), f"keeper{i + 1}.log")
+    connected["keepers_started"] = round(time.time() - started, 3)
     wait_for(lambda: server_log().count("player (keepers ") >= KEEPERS, 20, "the keepers")
+    connected["keepers"] = round(time.time() - started, 3)
     for i in range(TAKERS):
       spawn(with_message_log(taker_cmd, player_log, KEEPERS + i, args.player_log_levels), f"taker{i + 1}.log")
+    connected["takers_started"] = round(time.time() - started, 3)
     wait_for(lambda: server_log().count("player (takers ") >= TAKERS, 20, "the takers")
+    connected["takers"] = round(time.time() - started, 3)
 
     last = time.time()
     while True:

@@ -136,3 +136,22 @@ def test_player_log_sees_match_the_game_log(logged_game):
     errors.append(math.hypot(me[0] + d * math.cos(a) - data["ball"][i, 0],
                              me[1] + d * math.sin(a) - data["ball"][i, 1]))
   assert len(errors) > 200 and np.median(errors) < 0.6, (len(errors), np.median(errors))
+
+
+def test_each_team_sees_on_its_own_clock_as_in_the_reference(logged_game):
+  """A fresh game's see timing is the reference's: the three keepers' sees come in the same
+  cycles, the two takers' in the same cycles, the teams interleaved as in the shipped
+  see-replay extract, whose pattern our quantised vision is tested to give (test_vision).
+  rcssserver-see-clock-per-team.patch pins it: unpatched, a taker that connected a cycle
+  late (6 of 12 runs with four busy loops here) saw on the keepers' clock."""
+  from keepaway_mj.experiments import see_replay
+  out, run = logged_game
+  # Episodes 2-4 of 5: the first began before the players were ready, and the players'
+  # logs of the last may be cut where the run froze them.
+  data = see_replay.read(out / "keepaway.rcg", out / "keepaway.kwy", out / "msg", 3)
+  clocks = see_replay.see_clocks(data, min_cycles=15)
+  reference = see_replay.see_clocks(
+      see_replay.load(os.path.join(REPO, "tests", "data", "server_quantised_hand2005_sees.npz")),
+      min_cycles=100)
+  assert (see_replay.clock_rotations(clocks) == see_replay.clock_rotations(reference)), (
+      clocks.T.tolist(), reference.T.tolist(), run["connected_s"])

@@ -134,14 +134,6 @@ def test_the_keepers_get_half_their_sees_late_and_the_takers_none():
     assert not (late & ~schedule).any()
 
 
-def _cyclic_pattern(codes):
-  """(3, players) codes of cycles 0, 1, 2 mod 3 (0 no see, 1 fresh, 2 late) as the three
-  rotations of its rows, so that patterns that differ only by where the cycle count starts
-  compare equal."""
-  rows = [tuple(int(v) for v in r) for r in codes]
-  return {tuple(rows[(j + r) % 3] for j in range(3)) for r in range(3)}
-
-
 def test_each_team_shares_one_see_clock_the_takers_after_the_keepers_as_in_the_server():
   """The see timing of the server's own game (the see-replay extract: 10 episodes, message
   logs): every keeper's sees come in the same cycles, every taker's in the same cycles, and
@@ -149,16 +141,7 @@ def test_each_team_shares_one_see_clock_the_takers_after_the_keepers_as_in_the_s
   anywhere in the three cycles, at every reset."""
   from keepaway_mj.experiments import see_replay
   data = see_replay.load(ROOT / "tests" / "data" / "server_quantised_hand2005_sees.npz")
-  see = ~np.isnan(data["see"][:, :, :, 0]).all(axis=2)
-  late = data["see_late"]
-  follows = np.r_[False, (np.diff(data["cycle"]) == 1) & (np.diff(data["episode"]) == 0)]
-  codes = np.where(see & ~late, 1, 0)
-  codes[1:][np.r_[see[:-1] & late[:-1]] & follows[1:, None]] = 2
-  server = np.zeros((3, 5), int)
-  for r in range(3):
-    rows = codes[follows & (data["cycle"] % 3 == r)]
-    assert len(rows) > 100 and (rows == rows[0]).all(), r   # one clock a player, all game
-    server[r] = rows[0]
+  server = see_replay.see_clocks(data, min_cycles=100)    # one clock a player, all game
   assert len({tuple(server[:, k]) for k in range(3)}) == 1     # the keepers share one
   assert len({tuple(server[:, k]) for k in (3, 4)}) == 1       # and the takers another
   starts = set()
@@ -167,7 +150,7 @@ def test_each_team_shares_one_see_clock_the_takers_after_the_keepers_as_in_the_s
     env.reset()
     v = env.task._vision
     ours = np.where(v._late, 2, v._schedule.astype(int))
-    assert _cyclic_pattern(ours) == _cyclic_pattern(server), (ours, server)
+    assert see_replay.clock_rotations(ours) == see_replay.clock_rotations(server), (ours, server)
     starts.add(tuple(ours[:, 0]))
   assert len(starts) == 3                    # the clocks start anywhere relative to the reset
 

@@ -148,6 +148,36 @@ def load(path) -> dict:
   return data
 
 
+def see_clocks(data: dict, min_cycles: int = 1) -> np.ndarray:
+  """(3, players) codes of what each player got in cycles 0, 1 and 2 mod 3 of `read`'s game:
+  0 no see, 1 a see of that cycle before its think, 2 the last cycle's see after it (the
+  keepers' late sees, counted in the cycle whose think reads them).  The server keeps each
+  player's see clock all game, so every code is the same in every such cycle; a ValueError
+  says which player and cycle class broke that, or had fewer than `min_cycles` cycles."""
+  see = ~np.isnan(data["see"][:, :, :, 0]).all(axis=2)
+  late = data["see_late"]
+  follows = np.r_[False, (np.diff(data["cycle"]) == 1) & (np.diff(data["episode"]) == 0)]
+  codes = np.where(see & ~late, 1, 0)
+  codes[1:][see[:-1] & late[:-1] & follows[1:, None]] = 2
+  clocks = np.zeros((3, codes.shape[1]), int)
+  for r in range(3):
+    rows = codes[follows & (data["cycle"] % 3 == r)]
+    if len(rows) < min_cycles:
+      raise ValueError(f"only {len(rows)} following cycles {r} mod 3 (want {min_cycles})")
+    broke = np.nonzero((rows != rows[0]).any(axis=0))[0]
+    if len(broke):
+      raise ValueError(f"{NAMES[broke[0]]}'s sees in cycles {r} mod 3 change within the game")
+    clocks[r] = rows[0]
+  return clocks
+
+
+def clock_rotations(clocks) -> set:
+  """`see_clocks`' rows as their three rotations: clocks that differ only by where the
+  cycle count starts give the same set."""
+  rows = [tuple(int(v) for v in r) for r in clocks]
+  return {tuple(rows[(j + r) % 3] for j in range(3)) for r in range(3)}
+
+
 def first(data: dict, episodes: int) -> dict:
   """The arrays of `data`'s first `episodes` episodes."""
   keep = data["episode"] < episodes

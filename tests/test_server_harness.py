@@ -143,13 +143,15 @@ def test_each_team_sees_on_its_own_clock_as_in_the_reference(logged_game):
   cycles, the two takers' in the same cycles, the teams interleaved as in the shipped
   see-replay extract, whose pattern our quantised vision is tested to give (test_vision).
   rcssserver-see-clock-per-team.patch pins it: unpatched, a taker that connected a cycle
-  late (6 of 12 runs with four busy loops here) saw on the keepers' clock."""
+  late (5 of 12 runs with four busy loops here) saw on the keepers' clock."""
   from keepaway_mj.experiments import see_replay
   out, run = logged_game
   # Episodes 2-4 of 5: the first began before the players were ready, and the players'
   # logs of the last may be cut where the run froze them.
   data = see_replay.read(out / "keepaway.rcg", out / "keepaway.kwy", out / "msg", 3)
-  clocks = see_replay.see_clocks(data, min_cycles=15)
+  # A player that misses a cycle (a few in 10,000 here) can get that cycle's see before its
+  # think: allow for one such cycle in each cycle class.
+  clocks = see_replay.see_clocks(data, min_cycles=15, agree=0.9)
   reference = see_replay.see_clocks(
       see_replay.load(os.path.join(REPO, "tests", "data", "server_quantised_hand2005_sees.npz")),
       min_cycles=100)

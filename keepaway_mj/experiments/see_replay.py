@@ -148,12 +148,15 @@ def load(path) -> dict:
   return data
 
 
-def see_clocks(data: dict, min_cycles: int = 1) -> np.ndarray:
+def see_clocks(data: dict, min_cycles: int = 1, agree: float = 1.0) -> np.ndarray:
   """(3, players) codes of what each player got in cycles 0, 1 and 2 mod 3 of `read`'s game:
   0 no see, 1 a see of that cycle before its think, 2 the last cycle's see after it (the
   keepers' late sees, counted in the cycle whose think reads them).  The server keeps each
-  player's see clock all game, so every code is the same in every such cycle; a ValueError
-  says which player and cycle class broke that, or had fewer than `min_cycles` cycles."""
+  player's see clock all game, so a player's code is the same in every such cycle but where a
+  player missed a cycle (the server's "Someone missed a cycle": it waits for the player, and a
+  see can then come before the think instead of after).  Returns each code that holds in at
+  least `agree` of its cycles; a ValueError says which player and cycle class fell short, or
+  had fewer than `min_cycles` cycles."""
   see = ~np.isnan(data["see"][:, :, :, 0]).all(axis=2)
   late = data["see_late"]
   follows = np.r_[False, (np.diff(data["cycle"]) == 1) & (np.diff(data["episode"]) == 0)]
@@ -164,10 +167,12 @@ def see_clocks(data: dict, min_cycles: int = 1) -> np.ndarray:
     rows = codes[follows & (data["cycle"] % 3 == r)]
     if len(rows) < min_cycles:
       raise ValueError(f"only {len(rows)} following cycles {r} mod 3 (want {min_cycles})")
-    broke = np.nonzero((rows != rows[0]).any(axis=0))[0]
-    if len(broke):
-      raise ValueError(f"{NAMES[broke[0]]}'s sees in cycles {r} mod 3 change within the game")
-    clocks[r] = rows[0]
+    for k in range(codes.shape[1]):
+      counts = np.bincount(rows[:, k], minlength=3)
+      clocks[r, k] = counts.argmax()
+      if counts.max() < agree * len(rows):
+        raise ValueError(f"{NAMES[k]}'s sees in cycles {r} mod 3 change within the game "
+                         f"({counts.max()} of {len(rows)} alike, want {agree:.0%})")
   return clocks
 
 

@@ -46,7 +46,7 @@ def main():
       data = see_replay.read(os.path.join(out, "keepaway.rcg"), os.path.join(out, "keepaway.kwy"),
                              os.path.join(out, "msg"), args.episodes - 2)
       try:
-        clocks = see_replay.see_clocks(data, min_cycles=20)
+        clocks = see_replay.see_clocks(data, min_cycles=20, agree=0.9)   # a missed cycle moves a see
         verdict = {"keepers_share": len({tuple(clocks[:, k]) for k in range(3)}) == 1,
                    "takers_share": len({tuple(clocks[:, k]) for k in (3, 4)}) == 1,
                    "as_reference": see_replay.clock_rotations(clocks)
@@ -57,6 +57,7 @@ def main():
       c = run.get("connected_s", {})
       verdict["takers_after_keepers_s"] = round(c["takers"] - c["keepers"], 3) if c else None
       verdict["connected_s"] = c
+      verdict["missed_cycles"] = run.get("missed_cycles")
       rows.append(verdict)
       print(r, json.dumps(verdict), flush=True)
   finally:

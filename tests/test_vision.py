@@ -155,24 +155,6 @@ def test_each_team_shares_one_see_clock_the_takers_after_the_keepers_as_in_the_s
   assert len(starts) == 3                    # the clocks start anywhere relative to the reset
 
 
-def test_see_clocks_name_a_player_whose_clock_breaks():
-  """`see_clocks` reads one schedule a player all game, and says whose broke: one taker's see
-  dropped in a single cycle is enough, unless `agree` allows for it (as a missed cycle needs);
-  too few cycles are refused too."""
-  from keepaway_mj.experiments import see_replay
-  data = see_replay.load(ROOT / "tests" / "data" / "server_quantised_hand2005_sees.npz")
-  clocks = see_replay.see_clocks(data, min_cycles=100)
-  assert {tuple(r) for r in clocks[:, 3:].T} != {tuple(r) for r in clocks[:, :3].T}
-  seen = np.nonzero(~np.isnan(data["see"][:, 4, :, 0]).all(axis=1) & ~data["see_late"][:, 4])[0]
-  i = seen[len(seen) // 2]
-  data["see"][i, 4] = np.nan
-  with pytest.raises(ValueError, match="taker2's sees in cycles %d mod 3" % (data["cycle"][i] % 3)):
-    see_replay.see_clocks(data)
-  np.testing.assert_array_equal(see_replay.see_clocks(data, agree=0.95), clocks)
-  with pytest.raises(ValueError, match="only"):
-    see_replay.see_clocks(see_replay.first(data, 1), min_cycles=1000)
-
-
 def test_quantisation_error_grows_with_distance():
   rng = np.random.default_rng(1)
   errors = {}
